@@ -4,7 +4,8 @@
         --case cases/paper-route.json [--count 5]
 
 Varies the highest polynomial coefficient over `count` values, keeps the others, and prints
-one line per result with the maximum unbalanced lateral acceleration and its jerk.
+one line per result with two of the simulation's quality functions, QF1 and QF7 (seed
+Sec. 3.3).
 """
 
 import argparse
@@ -31,11 +32,11 @@ def main():
         campaign = reply["campaign"]
         print(f"campaign {campaign}: {reply['jobs']} jobs, {reply['from_store']} from the store")
         results = client.wait_for_results(campaign, timeout_s=args.timeout_s)
-    print("index,A9,status,a_max_mps2,psi_max_mps3")
+    print("index,A9,status,QF1,QF7")
     for r in results:
-        c = r["outcome"]["criteria"]
+        qf = r["outcome"]["qf"]
         print(f"{r['index']},{r['coefficients'][0]!r},{r['outcome']['status']},"
-              f"{c.get('a_max_mps2', float('nan'))!r},{c.get('psi_max_mps3', float('nan'))!r}")
+              f"{qf.get('QF1', float('nan'))!r},{qf.get('QF7', float('nan'))!r}")
     ok = sum(r["outcome"]["status"] == "ok" for r in results)
     if len(results) != args.count or ok != args.count:
         print(f"expected {args.count} ok results, got {ok} of {len(results)}", file=sys.stderr)

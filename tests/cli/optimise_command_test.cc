@@ -55,7 +55,7 @@ TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
   EXPECT_EQ(optimum["free_coefficient_names"], nlohmann::json({"A9", "A7"}));
   const int evaluations = optimum["evaluations"];
   EXPECT_GE(evaluations, 2);
-  EXPECT_LE(evaluations, 10);
+  EXPECT_LE(evaluations, 6);
   // The initial point is the case's curve, reported with every A'_i highest order first.
   const auto initial = optimum["initial"]["coefficients"].get<std::vector<double>>();
   ASSERT_EQ(initial.size(), kEq11.size());

@@ -8,15 +8,22 @@
 #include "coordinator/service_batch_evaluator.h"
 #include "proto/codec.h"
 #include "tests/service/service_fixture.h"
-#include "worker/curve_criteria_evaluator.h"
+#include "worker/simulation_evaluator.h"
 
 namespace tcopt {
 namespace {
 
-using test_support::paper_case;
 using test_support::paper_coefficients;
+using test_support::route_case;
 using test_support::run_tcopt;
 using test_support::ServiceUnderTest;
+
+/// route_case() written to the test's directory, for the commands that take a case file.
+std::string route_case_file(const std::filesystem::path& dir) {
+  const auto file = dir / "route-case.json";
+  std::ofstream(file) << route_case().dump(2);
+  return file.string();
+}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -34,7 +41,7 @@ TEST(Clients, EmbeddedBatchEvaluatorStartsLocalProcessesAndKeepsBatchOrder) {
   coordinator::ServiceEvaluatorOptions options;
   options.local.tcopt_binary = TCOPT_BINARY;
   options.local.workers = 2;
-  coordinator::ServiceBatchEvaluator evaluator(paper_case(), options);
+  coordinator::ServiceBatchEvaluator evaluator(route_case(), options);
   EXPECT_EQ(evaluator.api_endpoint().rfind("ipc://", 0), 0u);
   const std::vector<std::vector<double>> batch = {paper_coefficients(0.02),
                                                   paper_coefficients(0.0),
@@ -42,13 +49,15 @@ TEST(Clients, EmbeddedBatchEvaluatorStartsLocalProcessesAndKeepsBatchOrder) {
                                                   {0.0, 0.0, 0.0, 0.0}};
   const auto evaluations = evaluator.evaluate(batch);
   ASSERT_EQ(evaluations.size(), batch.size());
-  const worker::CurveCriteriaEvaluator local;
+  const worker::SimulationEvaluator local;
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(evaluations[i].coefficients, batch[i]);
     EXPECT_EQ(evaluations[i].status, sim::RunStatus::kOk);
-    const auto expected = local.evaluate(paper_case(), batch[i]);
-    EXPECT_EQ(evaluations[i].values.at("a_max_mps2"), expected.criteria.at("a_max_mps2"));
-    EXPECT_EQ(evaluations[i].values.at("y_end_m"), expected.criteria.at("y_end_m"));
+    const auto expected = local.evaluate(route_case(), batch[i]);
+    // QF and criteria merged into one set of named values, each as the worker computed it.
+    EXPECT_EQ(evaluations[i].values.size(), expected.qf.size() + expected.criteria.size());
+    EXPECT_EQ(evaluations[i].values.at("QF7"), expected.qf.at("QF7"));
+    EXPECT_EQ(evaluations[i].values.at("a_mps2"), expected.criteria.at("a_mps2"));
   }
   // All zero (no curvature to normalise): a result with a status, not a lost entry.
   EXPECT_EQ(evaluations[3].status, sim::RunStatus::kInvalidInput);
@@ -61,21 +70,20 @@ TEST(Clients, EmbeddedBatchEvaluatorStartsLocalProcessesAndKeepsBatchOrder) {
 
 TEST(Clients, SweepCommandWritesResultsCsvWithEmbeddedService) {
   const auto dir = test_support::fresh_dir("clients_sweep");
-  const auto run = run_tcopt("sweep " + test_support::source_path("cases/paper-route.json") +
+  const std::string case_file = route_case_file(dir);
+  const auto run = run_tcopt("sweep " + case_file +
                              " --grid -0.3:-0.25:3,1.25,-2,1.1666666666666667 --workers 2 --out " +
                              dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const auto lines = lines_of(test_support::read_text(dir / "results.csv"));
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[0].rfind("index,coef_0,coef_1,coef_2,coef_3,status,from_store,evaluate_s,", 0),
-            0u)
+  EXPECT_EQ(
+      lines[0].rfind("index,coef_0,coef_1,coef_2,coef_3,status,from_store,evaluate_s,QF1,QF2,", 0),
+      0u)
       << lines[0];
   EXPECT_EQ(lines[1].rfind("0,-0.3,1.25,-2,1.1666666666666667,ok,0,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[3].rfind("2,-0.25,", 0), 0u) << lines[3];
-  EXPECT_EQ(run_tcopt("sweep " + test_support::source_path("cases/paper-route.json") +
-                      " --grid 1:2:0 --out " + dir.string())
-                .exit_code,
-            2);
+  EXPECT_EQ(run_tcopt("sweep " + case_file + " --grid 1:2:0 --out " + dir.string()).exit_code, 2);
 }
 
 TEST(Clients, SubmitStatusResultsCommandsAgainstARunningCoordinator) {
@@ -84,7 +92,7 @@ TEST(Clients, SubmitStatusResultsCommandsAgainstARunningCoordinator) {
   s.start_worker();
   ASSERT_TRUE(s.wait_for_workers(1));
   const std::string to = " --to " + s.api_endpoint();
-  const auto submitted = run_tcopt("submit " + test_support::source_path("cases/paper-route.json") +
+  const auto submitted = run_tcopt("submit " + route_case_file(s.dir()) +
                                    " --grid -0.3:-0.28:2,1.25,-2,1.1666666666666667" + to);
   ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
   const auto reply = nlohmann::json::parse(submitted.output);
@@ -110,10 +118,10 @@ TEST(Clients, PythonClientExampleRuns) {
   s.start_worker();
   s.start_worker();
   ASSERT_TRUE(s.wait_for_workers(2));
-  const std::string command =
-      "/usr/bin/python3 " + test_support::source_path("clients/python/example_sweep.py") +
-      " --to " + s.api_endpoint() + " --case " +
-      test_support::source_path("cases/paper-route.json") + " --count 4 --timeout-s 30 2>&1";
+  const std::string command = "/usr/bin/python3 " +
+                              test_support::source_path("clients/python/example_sweep.py") +
+                              " --to " + s.api_endpoint() + " --case " + route_case_file(s.dir()) +
+                              " --count 4 --timeout-s 30 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string out;
@@ -122,15 +130,14 @@ TEST(Clients, PythonClientExampleRuns) {
   ASSERT_EQ(pclose(pipe), 0) << out;
   const auto lines = lines_of(out);
   ASSERT_EQ(lines.size(), 6u) << out;
-  EXPECT_EQ(lines[1], "index,A9,status,a_max_mps2,psi_max_mps3");
+  EXPECT_EQ(lines[1], "index,A9,status,QF1,QF7");
   // The last row is A9 = -0.25: compare with the in-process evaluation (Python's repr
   // round-trips doubles, so this is bit for bit).
-  const auto expected = worker::CurveCriteriaEvaluator().evaluate(
-      paper_case(), {-0.25, 1.25, -2.0, 1.1666666666666667});
+  const auto expected =
+      worker::SimulationEvaluator().evaluate(route_case(), {-0.25, 1.25, -2.0, 1.1666666666666667});
   char row[256];
-  std::snprintf(row, sizeof row, "3,-0.25,ok,%s,%s",
-                format_number(expected.criteria.at("a_max_mps2")).c_str(),
-                format_number(expected.criteria.at("psi_max_mps3")).c_str());
+  std::snprintf(row, sizeof row, "3,-0.25,ok,%s,%s", format_number(expected.qf.at("QF1")).c_str(),
+                format_number(expected.qf.at("QF7")).c_str());
   EXPECT_EQ(lines[5], row);
 }
 

@@ -11,8 +11,8 @@
 namespace tcopt {
 namespace {
 
-using test_support::paper_case;
 using test_support::paper_coefficients;
+using test_support::route_case;
 using test_support::ServiceUnderTest;
 
 std::string error_code_of(const std::string& reply) {
@@ -23,7 +23,7 @@ std::string error_code_of(const std::string& reply) {
 
 proto::SubmitRequest one_job() {
   proto::SubmitRequest r;
-  r.case_content = paper_case();
+  r.case_content = route_case();
   r.coefficient_sets = {paper_coefficients()};
   return r;
 }

@@ -1,20 +1,21 @@
 // Multi-process tests of the service: real coordinator and worker processes on loopback
-// (ipc://), real evaluations (the traditional criteria of the seed's route).
+// (ipc://), real evaluations (simulations of a stretch of the seed's route).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cstdio>
 #include <map>
 #include <set>
 
 #include "proto/codec.h"
 #include "tests/service/service_fixture.h"
-#include "worker/curve_criteria_evaluator.h"
+#include "worker/simulation_evaluator.h"
 
 namespace tcopt {
 namespace {
 
-using test_support::paper_case;
 using test_support::paper_coefficients;
+using test_support::route_case;
 using test_support::ServiceUnderTest;
 using test_support::slow_case;
 using test_support::wait_until;
@@ -44,60 +45,101 @@ std::int64_t count_result_rows(const std::filesystem::path& store) {
   return n;
 }
 
-TEST(Service, TwoWorkersMatchSingleProcessEvaluationBitForBit) {
+std::string coefficients_argument(const std::vector<double>& set) {
+  std::string text;
+  for (const double a : set) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%.17g", a);  // exact: 17 digits round-trip a double
+    text += (text.empty() ? "" : ",") + std::string(number);
+  }
+  return text;
+}
+
+TEST(Service, TwoWorkersMatchSingleProcessSimulateBitForBit) {
   ServiceUnderTest s("service_two_workers");
   s.start_coordinator();
   s.start_worker();
   s.start_worker();
   ASSERT_TRUE(s.wait_for_workers(2));
-  const auto sets = paper_sets(12);
+  const nlohmann::json c = route_case();
+  const auto sets = paper_sets(8);
   auto client = s.client();
-  const auto submitted = client->submit(submission(paper_case(), sets));
-  EXPECT_EQ(submitted.jobs, 12);
+  const auto submitted = client->submit(submission(c, sets));
+  EXPECT_EQ(submitted.jobs, 8);
   const auto results = client->wait_for_results(submitted.campaign, 60.0);
   ASSERT_EQ(results.size(), sets.size());
-  const worker::CurveCriteriaEvaluator local;
   std::set<std::string> workers_used;
   std::set<std::int64_t> indices;
+  std::set<double> qf1_values;
   for (const auto& r : results) {
     indices.insert(r.index);
     workers_used.insert(r.worker_id);
-    const auto expected = local.evaluate(paper_case(), sets.at(r.index));
-    EXPECT_EQ(r.outcome.status, sim::RunStatus::kOk);
+    EXPECT_EQ(r.outcome.status, sim::RunStatus::kOk) << r.outcome.message;
     EXPECT_EQ(r.coefficients, sets.at(r.index));
-    ASSERT_EQ(r.outcome.criteria.size(), expected.criteria.size());
-    for (const auto& [name, value] : expected.criteria) {
-      EXPECT_EQ(r.outcome.criteria.at(name), value) << name;  // bit for bit
-    }
+    ASSERT_EQ(r.outcome.qf.size(), 9u);
+    qf1_values.insert(r.outcome.qf.at("QF1"));
   }
   EXPECT_EQ(indices.size(), sets.size());
   EXPECT_EQ(workers_used.size(), 2u) << "both workers should have taken jobs";
+  EXPECT_EQ(qf1_values.size(), sets.size()) << "each curve should give its own QF1";
 
-  // The same numbers as the single-process command `tcopt curve` of the set itself.
-  const auto dir = s.dir() / "curve";
-  const auto case_file = s.dir() / "case3.json";
-  std::ofstream(case_file) << worker::apply_coefficients(paper_case(), sets[3]).dump();
-  const auto run =
-      test_support::run_tcopt("curve " + case_file.string() + " --out " + dir.string());
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const auto criteria = read_json_file((dir / "criteria.json").string());
+  // The same numbers as the single-process command `tcopt simulate` with the same case and
+  // coefficients (summary.json), for a job of each worker.
+  const auto case_file = s.dir() / "case.json";
+  std::ofstream(case_file) << c.dump();
+  std::set<std::string> compared_workers;
   for (const auto& r : results) {
-    if (r.index != 3) continue;
-    EXPECT_EQ(r.outcome.criteria.at("a_max_mps2"),
-              criteria["maxima"]["a_mps2"]["value"].get<double>());
-    EXPECT_EQ(r.outcome.criteria.at("psi_max_mps3"),
-              criteria["maxima"]["psi_mps3"]["value"].get<double>());
-    EXPECT_EQ(r.outcome.criteria.at("f_max_mps"),
-              criteria["maxima"]["f_mps"]["value"].get<double>());
+    if (compared_workers.contains(r.worker_id)) continue;
+    compared_workers.insert(r.worker_id);
+    const auto dir = s.dir() / ("simulate" + std::to_string(r.index));
+    const auto run = test_support::run_tcopt("simulate " + case_file.string() + " --coefficients " +
+                                             coefficients_argument(sets.at(r.index)) +
+                                             " --no-plot --out " + dir.string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const auto summary = read_json_file((dir / "summary.json").string());
+    EXPECT_EQ(summary["status"], "ok");
+    for (int i = 1; i <= 9; ++i) {
+      const std::string name = "QF" + std::to_string(i);
+      EXPECT_EQ(r.outcome.qf.at(name), summary["qf"][name].get<double>()) << name;  // bit for bit
+    }
+    for (const auto& [name, value] : summary["criteria"].items()) {
+      EXPECT_EQ(r.outcome.criteria.at(name), value.get<double>()) << name;
+    }
+    EXPECT_EQ(r.outcome.solver.at("steps"), summary["solver"]["steps"].get<double>());
   }
+  EXPECT_EQ(compared_workers.size(), 2u);
 
   // Submitted again: every job answered from the store, nothing re-run.
-  const auto again = client->submit(submission(paper_case(), sets));
-  EXPECT_EQ(again.from_store, 12);
+  const auto again = client->submit(submission(c, sets));
+  EXPECT_EQ(again.from_store, 8);
   const auto cached = client->wait_for_results(again.campaign, 10.0);
-  ASSERT_EQ(cached.size(), 12u);
-  for (const auto& r : cached) EXPECT_TRUE(r.from_store);
-  EXPECT_EQ(count_result_rows(s.dir() / "store"), 12);
+  ASSERT_EQ(cached.size(), 8u);
+  for (const auto& r : cached) {
+    EXPECT_TRUE(r.from_store);
+    for (const auto& first : results) {
+      if (first.index == r.index) EXPECT_EQ(r.outcome.qf, first.outcome.qf);
+    }
+  }
+  EXPECT_EQ(count_result_rows(s.dir() / "store"), 8);
+}
+
+TEST(Service, FailedSimulationIsAResultWithItsStatus) {
+  ServiceUnderTest s("service_failed_run");
+  s.start_coordinator();
+  s.start_worker();
+  ASSERT_TRUE(s.wait_for_workers(1));
+  // A step budget far too small for the stretch: the solver gives up, the job still
+  // completes with status solver_failed and the penalty QFs.
+  nlohmann::json c = route_case();
+  c["simulation"]["max_steps"] = 5;
+  auto client = s.client();
+  const auto submitted = client->submit(submission(c, {paper_coefficients()}));
+  const auto results = client->wait_for_results(submitted.campaign, 30.0);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].outcome.status, sim::RunStatus::kSolverFailed);
+  EXPECT_FALSE(results[0].outcome.message.empty());
+  EXPECT_EQ(results[0].outcome.qf.at("QF7"), 1.0e6);
+  EXPECT_LT(results[0].outcome.solver.at("reached_m"), 54.0);
 }
 
 TEST(Service, InvalidCoefficientsAreRefusedAtSubmission) {
@@ -107,7 +149,7 @@ TEST(Service, InvalidCoefficientsAreRefusedAtSubmission) {
   auto client = s.client();
   // Three coefficients for a polynomial with four terms.
   try {
-    client->submit(submission(paper_case(), {{1.0, 2.0, 3.0}}));
+    client->submit(submission(route_case(), {{1.0, 2.0, 3.0}}));
     ADD_FAILURE() << "accepted";
   } catch (const coordinator::ServiceError& e) {
     EXPECT_EQ(e.code(), "invalid");
@@ -117,12 +159,12 @@ TEST(Service, InvalidCoefficientsAreRefusedAtSubmission) {
 
 TEST(Service, LongJobIsNotADeadWorker) {
   ServiceUnderTest s("service_long_job");
-  // Liveness 0.1 s x 5 = 0.5 s; the job takes about 1.5 s.
+  // Liveness 0.1 s x 5 = 0.5 s; the job takes about 2 s.
   s.start_coordinator();
   s.start_worker();
   ASSERT_TRUE(s.wait_for_workers(1));
   auto client = s.client();
-  const auto submitted = client->submit(submission(slow_case(1.5), {paper_coefficients()}));
+  const auto submitted = client->submit(submission(slow_case(2.0), {paper_coefficients()}));
   const auto results = client->wait_for_results(submitted.campaign, 60.0);
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].outcome.status, sim::RunStatus::kOk);
@@ -147,11 +189,14 @@ TEST(Service, WorkerKilledMidJobEveryJobCompletesOnce) {
   const auto results = client->wait_for_results(submitted.campaign, 60.0);
   ASSERT_EQ(results.size(), 4u);
   std::set<std::int64_t> indices;
-  const worker::CurveCriteriaEvaluator local;
   for (const auto& r : results) {
     EXPECT_TRUE(indices.insert(r.index).second) << "index " << r.index << " twice";
     EXPECT_EQ(r.outcome.status, sim::RunStatus::kOk);
-    EXPECT_EQ(r.outcome.criteria, local.evaluate(c, sets.at(r.index)).criteria);
+  }
+  // The re-dispatched job gives the same numbers as a job that was never interrupted.
+  const auto reference = worker::SimulationEvaluator().evaluate(c, sets.at(0));
+  for (const auto& r : results) {
+    if (r.index == 0) EXPECT_EQ(r.outcome.qf, reference.qf);
   }
   EXPECT_EQ(count_result_rows(s.dir() / "store"), 4);
   EXPECT_NE(test_support::read_text(s.coordinator_log()).find("lost"), std::string::npos);

@@ -20,16 +20,27 @@
 
 namespace tcopt::test_support {
 
-/// The seed's route (cases/paper-route.json) with its circle lengthened so that one
-/// evaluation takes about `seconds` (the criteria grid is 0.01 m; ~1.5 ms per 250 m).
-inline nlohmann::json paper_case(double circle_length_m = 100.0) {
+/// The seed's route (cases/paper-route.json) simulated over `length_m` of car-body travel
+/// from 50 m, where the transition begins: a real simulation that takes well under a second
+/// for a few metres (4 m: about 20 integrator steps, 0.1 s).
+inline nlohmann::json route_case(double length_m = 4.0) {
   nlohmann::json c = read_json_file(source_path("cases/paper-route.json"));
-  c["route"]["sections"][2]["circle"]["length_m"] = circle_length_m;
+  c["simulation"] = {{"start_m", 50.0}, {"end_m", 50.0 + length_m}};
   return c;
 }
 
-/// A case whose evaluations each take roughly `seconds` on this machine.
-inline nlohmann::json slow_case(double seconds) { return paper_case(seconds * 1.6e5); }
+/// Rough single-core cost of one integrator step of route_case() when the step is bounded
+/// (4446 steps of 20 us took 1.3 s on a loaded machine).
+inline constexpr double kSecondsPerStep = 3e-4;
+
+/// route_case() with the integrator's step bounded so that one evaluation takes at least
+/// roughly `seconds`: the step count, and so the time, grows as 1 / max_step_s.
+inline nlohmann::json slow_case(double seconds) {
+  nlohmann::json c = route_case();
+  const double travel_s = 4.0 / c["speed_mps"].get<double>();
+  c["simulation"]["max_step_s"] = travel_s * kSecondsPerStep / seconds;
+  return c;
+}
 
 /// The paper route's coefficients (seed Eq. 11) with the highest one shifted by `delta`.
 inline std::vector<double> paper_coefficients(double delta = 0.0) {
