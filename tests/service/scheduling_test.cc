@@ -159,12 +159,12 @@ TEST(Service, InvalidCoefficientsAreRefusedAtSubmission) {
 
 TEST(Service, LongJobIsNotADeadWorker) {
   ServiceUnderTest s("service_long_job");
-  // Liveness 0.1 s x 5 = 0.5 s; the job takes about 2 s.
+  // Liveness 0.1 s x 5 = 0.5 s; the job takes about 1.5 s on an idle core.
   s.start_coordinator();
   s.start_worker();
   ASSERT_TRUE(s.wait_for_workers(1));
   auto client = s.client();
-  const auto submitted = client->submit(submission(slow_case(2.0), {paper_coefficients()}));
+  const auto submitted = client->submit(submission(slow_case(1.5), {paper_coefficients()}));
   const auto results = client->wait_for_results(submitted.campaign, 60.0);
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].outcome.status, sim::RunStatus::kOk);

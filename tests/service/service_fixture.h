@@ -30,8 +30,8 @@ inline nlohmann::json route_case(double length_m = 4.0) {
 }
 
 /// Rough single-core cost of one integrator step of route_case() when the step is bounded
-/// (4446 steps of 20 us took 1.3 s on a loaded machine).
-inline constexpr double kSecondsPerStep = 3e-4;
+/// (about 0.12 ms per step on an idle core; several times more on a loaded machine).
+inline constexpr double kSecondsPerStep = 1.2e-4;
 
 /// route_case() with the integrator's step bounded so that one evaluation takes at least
 /// roughly `seconds`: the step count, and so the time, grows as 1 / max_step_s.
