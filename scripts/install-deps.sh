@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libspdlog-dev libcli11-dev libpagmo-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-zmq python3-matplotlib python3-yaml
+  munge slurmctld slurmd slurm-client
 )
 
 sudo_cmd=()

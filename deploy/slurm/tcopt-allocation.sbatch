@@ -16,6 +16,8 @@
 #                     interface address from `hostname -I`)
 #   TCOPT_PORT        worker port (default 5555); the client port is TCOPT_PORT + 1
 #   TCOPT_WORKER_JITTER_S  upper bound of each worker's random start delay (default 5)
+#   TCOPT_LOG_LEVEL   log level of the coordinator and the workers (default info; debug
+#                     logs every job sent and every result received)
 #SBATCH --job-name=tcopt
 #SBATCH --output=tcopt-%j.out
 set -euo pipefail
@@ -28,6 +30,7 @@ host=${TCOPT_BIND_HOST:-$(hostname -I | awk '{print $1}')}
 port=${TCOPT_PORT:-5555}
 api_port=$((port + 1))
 jitter=${TCOPT_WORKER_JITTER_S:-5}
+log_level=${TCOPT_LOG_LEVEL:-info}
 ntasks=${SLURM_NTASKS:-1}
 worker_endpoint="tcp://$host:$port"
 api_endpoint="tcp://$host:$api_port"
@@ -39,7 +42,7 @@ keys="$run_dir/keys"
 chmod -R go-rwx "$keys"
 
 "$tcopt" coordinator --bind "$worker_endpoint" --api "$api_endpoint" --store "$run_dir/store" \
-  --keys "$keys" >"$run_dir/log/coordinator.log" 2>&1 &
+  --keys "$keys" --log-level "$log_level" >"$run_dir/log/coordinator.log" 2>&1 &
 coordinator_pid=$!
 
 worker_steps=()
@@ -60,12 +63,13 @@ for i in $(seq 0 $((ntasks - 1))); do
       sleep "$(awk -v m="$1" "BEGIN{srand(); print rand()*m}")"
       delay=1
       for attempt in 1 2 3 4 5; do
-        "$2" worker --connect "$3" --keys "$4" --id "slurm-$SLURM_JOB_ID-$5" && exit 0
+        "$2" worker --connect "$3" --keys "$4" --id "slurm-$SLURM_JOB_ID-$5" --log-level "$6" &&
+          exit 0
         code=$?
         [ $code -ge 128 ] && exit $code   # killed by a signal: the scheduler wants it gone
         sleep $delay; delay=$((delay * 2))
       done
-      exit 1' worker "$jitter" "$tcopt" "$worker_endpoint" "$keys" "$i" &
+      exit 1' worker "$jitter" "$tcopt" "$worker_endpoint" "$keys" "$i" "$log_level" &
   worker_steps+=($!)
 done
 

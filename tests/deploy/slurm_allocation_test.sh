@@ -1,83 +1,168 @@
 #!/usr/bin/env bash
 # End-to-end test of deploy/slurm/tcopt-allocation.sbatch on a real single-node Slurm cluster
-# started for this test (munge, slurmctld, slurmd from Debian; stopped by pid at the end):
-#  1. a small real sweep runs to completion and every job has a result;
-#  2. the same sweep again with more work, one worker's job step cancelled mid-run: every job
-#     still completes exactly once (the coordinator re-dispatches the lost job).
-# Everything binds to loopback. Exit 77 (ctest: skipped) when Slurm is not installed.
+# started for this test (munge, slurmctld, slurmd from Debian; own key, config, ports and
+# state in a temporary directory; every daemon stopped by its pid at the end, also on failure):
+#  1. a small real sweep runs to completion: every job has an ok result;
+#  2. the same script again, and worker step 0 is cancelled (scancel of the job step) while
+#     it holds a job that is being evaluated: the coordinator re-dispatches that job to the
+#     other worker and every job completes exactly once.
+# Everything binds to 127.0.0.1. Fails (does not skip) when Slurm is missing or cannot start.
 # usage: slurm_allocation_test.sh TCOPT_BINARY SOURCE_DIR
 set -euo pipefail
 tcopt=$(readlink -f "$1")
 src=$(readlink -f "$2")
-for tool in slurmctld slurmd munged sbatch; do
-  command -v "$tool" >/dev/null || { echo "SKIP: $tool not installed"; exit 77; }
+data="$src/tests/deploy/data"
+started=$(date +%s)
+for tool in munged mungekey slurmctld slurmd sbatch squeue scancel sinfo; do
+  command -v "$tool" >/dev/null || {
+    echo "FAIL: $tool not found: Slurm is needed (bash scripts/install-deps.sh installs" \
+      "munge slurmctld slurmd slurm-client)" >&2
+    exit 1
+  }
 done
 
 work=$(mktemp -d /tmp/tcopt-slurm-test.XXXXXX)
 cluster="$work/cluster"
-cleanup() {
-  if [ -n "${SLURM_CONF:-}" ]; then scancel --quiet --full "${jobs[@]:-0}" 2>/dev/null || true; fi
-  bash "$src/deploy/slurm/ci/single-node-cluster.sh" stop "$cluster" || true
+ok_to_remove=0
+
+show_logs() {
+  for f in "$work"/*/log/*.log "$work"/*.out; do
+    [ -f "$f" ] && { echo "--- $f (last 30 lines)"; tail -30 "$f"; }
+  done
+  return 0
 }
-jobs=()
+
+cleanup() {
+  set +e
+  # Cancels what is left in the cluster, then stops every process it started, by pid.
+  bash "$src/deploy/slurm/ci/single-node-cluster.sh" stop "$cluster"
+  if [ "$ok_to_remove" = 1 ]; then rm -rf "$work"; else echo "test files kept in $work"; fi
+}
 trap cleanup EXIT
-eval "$(bash "$src/deploy/slurm/ci/single-node-cluster.sh" start "$cluster")"
+trap 'exit 130' INT TERM
+
+fail() {
+  echo "FAIL: $*" >&2
+  show_logs >&2
+  exit 1
+}
+
+cluster_env=$(bash "$src/deploy/slurm/ci/single-node-cluster.sh" start "$cluster") ||
+  fail "the single-node Slurm cluster did not start"
+eval "$cluster_env"
+echo "single-node cluster up in $(($(date +%s) - started)) s ($SLURM_CONF)"
 
 export TCOPT_BIN="$tcopt" TCOPT_BIND_HOST=127.0.0.1 TCOPT_WORKER_JITTER_S=1
-case_file="$src/tests/deploy/data/slurm-case.json"
+# Debug lines of the coordinator name every dispatch ("job N -> WORKER") and every result
+# ("job N ok from WORKER"): the test reads them to cancel mid-job and to count completions.
+export TCOPT_LOG_LEVEL=debug
 
-fail() { echo "FAIL: $*" >&2; for f in "$work"/*/log/*.log "$work"/*.out; do [ -f "$f" ] && { echo "--- $f"; tail -20 "$f"; }; done; exit 1; }
-
-# submit RUN_NAME GRID: submits the allocation script, prints the job id
+# submit RUN_NAME CASE GRID_FILE: submits the allocation script with 2 tasks (2 workers) and
+# a sweep of the grid; prints the Slurm job id.
 submit() {
-  local run="$work/$1"
-  export TCOPT_PORT=$(( 30000 + RANDOM % 20000 ))
-  sbatch --parsable --ntasks=2 --output="$work/$1.out" \
-    "$src/deploy/slurm/tcopt-allocation.sbatch" "$run" \
-    sweep "$case_file" --grid "$2" --out "$run/sweep" --timeout-s 300
+  local run="$work/$1" port
+  port=$((26000 + 2 * (RANDOM % 3000)))  # and port + 1; the cluster's are below 26000
+  TCOPT_PORT=$port sbatch --parsable --ntasks=2 --job-name="tcopt-test-$1" \
+    --output="$work/$1.out" "$src/deploy/slurm/tcopt-allocation.sbatch" "$run" \
+    sweep "$2" --grid "$(cat "$3")" --out "$run/sweep" --timeout-s 400
+}
+
+# The whole test fails by itself well before ctest's TIMEOUT (600 s) would kill it without
+# the cleanup.
+budget_s=540
+check_budget() {
+  [ $(($(date +%s) - started)) -lt "$budget_s" ] || fail "test still running after $budget_s s ($1)"
 }
 
 wait_for_job() {  # wait_for_job ID SECONDS
-  for _ in $(seq $(( $2 * 5 ))); do
-    squeue -h -j "$1" 2>/dev/null | grep -q . || return 0
-    sleep 0.2
+  local t0
+  t0=$(date +%s)
+  while [ $(($(date +%s) - t0)) -lt "$2" ]; do
+    [ -z "$(squeue -h -j "$1" 2>/dev/null)" ] && return 0
+    check_budget "waiting for Slurm job $1"
+    sleep 0.5
   done
-  fail "job $1 still running after $2 s"
+  fail "Slurm job $1 still in the queue after $2 s"
 }
 
-count_results() {  # rows of results.csv with status ok
-  awk -F, 'NR==1 {for (i=1;i<=NF;i++) if ($i=="status") c=i; next} $c=="ok" {n++} END {print n+0}' "$1"
+# check_results RUN_NAME EXPECTED: the batch script exited 0, results.csv has EXPECTED rows,
+# all ok, no coefficient set twice, and the coordinator recorded EXPECTED results, one per job.
+check_results() {
+  local run="$work/$1" csv="$work/$1/sweep/results.csv" rows ok distinct
+  grep -q "exited with 0" "$work/$1.out" || fail "$1: the sweep in the batch script did not exit 0"
+  [ -f "$csv" ] || fail "$1: no $csv"
+  read -r rows ok distinct < <(awk -F, '
+    NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "status") s = i; if ($i ~ /^coef_[0-9]+$/) a = a " " i }
+              next }
+    { n++; if ($s == "ok") k++; key = ""; split(a, c, " "); for (j in c) key = key "," $c[j];
+      if (!(key in seen)) { seen[key] = 1; d++ } }
+    END { print n + 0, k + 0, d + 0 }' "$csv")
+  [ "$rows" -eq "$2" ] || fail "$1: results.csv has $rows rows, expected $2"
+  [ "$ok" -eq "$2" ] || fail "$1: $ok of $2 results ok"
+  [ "$distinct" -eq "$2" ] || fail "$1: $distinct distinct coefficient sets in $2 rows"
+  local completions repeated ignored
+  completions=$(grep -cE "coordinator: job [0-9]+ [a-z_]+ from " "$run/log/coordinator.log" || true)
+  repeated=$(grep -oE "coordinator: job [0-9]+ [a-z_]+ from " "$run/log/coordinator.log" |
+    awk '{print $3}' | sort | uniq -d | wc -l)
+  ignored=$(grep -c "ignored (already done" "$run/log/coordinator.log" || true)
+  [ "$completions" -eq "$2" ] || fail "$1: coordinator recorded $completions results, expected $2"
+  [ "$repeated" -eq 0 ] || fail "$1: $repeated job(s) completed more than once"
+  [ "$ignored" -eq 0 ] || fail "$1: $ignored duplicate result(s) reached the coordinator"
 }
 
 # 1. A small sweep runs to the end.
-job=$(submit small "$(cat "$src/tests/deploy/data/slurm-grid-small.txt")")
-jobs+=("$job")
-wait_for_job "$job" 240
-grep -q "exited with 0" "$work/small.out" || fail "small sweep did not exit 0"
-n=$(count_results "$work/small/sweep/results.csv")
-[ "$n" -eq 6 ] || fail "small sweep: $n ok results, expected 6"
-echo "small sweep: $n of 6 jobs ok"
-
-# 2. A worker step cancelled mid-run.
-job=$(submit cancel "$(cat "$src/tests/deploy/data/slurm-grid-large.txt")")
-jobs+=("$job")
-step=""
-for _ in $(seq 300); do
-  step=$(squeue -h -s -j "$job" -o "%i %j" 2>/dev/null | awk '$2=="tcopt-worker-0" {print $1}')
-  # Cancel once the worker has finished at least one job, so it is mid-campaign.
-  if [ -n "$step" ] && grep -q "job .* done\|finished job\|result" "$work/cancel/log/worker-0.log" 2>/dev/null; then
-    break
-  fi
-  sleep 0.2
-done
-[ -n "$step" ] || fail "worker step 0 never started"
-scancel "$step"
-echo "cancelled worker step $step"
+t0=$(date +%s)
+expected_small=$(cat "$data/slurm-grid-small.count")
+job=$(submit small "$data/slurm-case.json" "$data/slurm-grid-small.txt") || fail "sbatch refused the small sweep"
 wait_for_job "$job" 300
-grep -q "exited with 0" "$work/cancel.out" || fail "sweep after a cancelled worker did not exit 0"
-expected=$(cat "$src/tests/deploy/data/slurm-grid-large.count")
-n=$(count_results "$work/cancel/sweep/results.csv")
-rows=$(( $(wc -l < "$work/cancel/sweep/results.csv") - 1 ))
-[ "$rows" -eq "$expected" ] || fail "sweep wrote $rows rows, expected $expected"
-[ "$n" -eq "$expected" ] || fail "$n ok results of $expected after cancelling a worker"
-echo "sweep with a cancelled worker: $n of $expected jobs ok, each once"
+check_results small "$expected_small"
+echo "small sweep (Slurm job $job): $expected_small of $expected_small jobs ok, each once," \
+  "in $(($(date +%s) - t0)) s"
+
+# 2. Worker step 0 cancelled while a job it holds is being evaluated.
+t0=$(date +%s)
+expected=$(cat "$data/slurm-grid-cancel.count")
+job=$(submit cancel "$src/cases/paper-route.json" "$data/slurm-grid-cancel.txt") || fail "sbatch refused the second sweep"
+log="$work/cancel/log/coordinator.log"
+worker0="slurm-$job-0"
+# unfinished_on_worker0: the first job sent to worker 0 that has no result yet (with one
+# compute thread, the one it is evaluating); empty if none.
+unfinished_on_worker0() {
+  local id
+  for id in $(grep -oE "coordinator: job [0-9]+ -> $worker0\$" "$log" 2>/dev/null | awk '{print $3}'); do
+    grep -qE "coordinator: job $id [a-z_]+ from " "$log" || { echo "$id"; return 0; }
+  done
+}
+victim=""
+deadline=$(($(date +%s) + 240))
+while :; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "worker 0 was never seen evaluating a job"
+  check_budget "waiting for worker 0 to evaluate a job"
+  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && fail "the sweep ended before worker 0 could be cancelled"
+  victim=$(unfinished_on_worker0)
+  if [ -n "$victim" ]; then
+    # Let the evaluation get under way; cancel if the job is still running.
+    sleep 0.5
+    grep -qE "coordinator: job $victim [a-z_]+ from " "$log" || break
+  else
+    sleep 0.1
+  fi
+done
+step=$(squeue -h -s -j "$job" -o "%i %j" | awk '$2 == "tcopt-worker-0" {print $1}')
+[ -n "$step" ] || fail "no job step tcopt-worker-0 in Slurm job $job"
+scancel "$step" || fail "scancel $step failed"
+echo "cancelled job step $step (worker $worker0) while it evaluated job $victim"
+
+wait_for_job "$job" 400
+check_results cancel "$expected"
+lost=$(grep -oE "coordinator: worker $worker0 lost \(.*\); [1-9][0-9]* job\(s\) to re-dispatch" "$log") ||
+  fail "the coordinator did not report worker $worker0 lost with jobs to re-dispatch"
+echo "$lost"
+grep -qE "coordinator: job $victim re-queued" "$log" || fail "job $victim was not re-queued"
+requeued=$(grep -oE "coordinator: job [0-9]+ re-queued" "$log" | awk '{print $3}' | tr '\n' ' ')
+finisher=$(grep -oE "coordinator: job $victim [a-z_]+ from [^ ]+" "$log" | awk '{print $NF}')
+[ "$finisher" = "slurm-$job-1" ] || fail "job $victim finished on '$finisher', expected slurm-$job-1"
+echo "sweep with a cancelled worker (Slurm job $job): $expected of $expected jobs ok, each" \
+  "completed once; re-queued and re-run on slurm-$job-1: ${requeued% }; in $(($(date +%s) - t0)) s"
+ok_to_remove=1
+echo "PASS in $(($(date +%s) - started)) s"
