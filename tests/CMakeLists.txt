@@ -29,3 +29,10 @@ add_test(NAME deploy_files
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_deploy_files.py)
 set_tests_properties(deploy_files PROPERTIES
   ENVIRONMENT "TCOPT_BINARY=$<TARGET_FILE:tcopt>" LABELS deploy TIMEOUT 120)
+
+# Slurm end to end: a private single-node cluster (munge, slurmctld, slurmd) runs
+# deploy/slurm/tcopt-allocation.sbatch, once to the end and once with a worker step cancelled.
+add_test(NAME slurm_allocation
+  COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_allocation_test.sh
+          $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})
+set_tests_properties(slurm_allocation PROPERTIES LABELS slurm TIMEOUT 600 RUN_SERIAL TRUE)
