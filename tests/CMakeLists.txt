@@ -35,4 +35,5 @@ set_tests_properties(deploy_files PROPERTIES
 add_test(NAME slurm_allocation
   COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_allocation_test.sh
           $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})
-set_tests_properties(slurm_allocation PROPERTIES LABELS slurm TIMEOUT 600 RUN_SERIAL TRUE)
+# COST: started first, so that it overlaps the short tests instead of running last alone.
+set_tests_properties(slurm_allocation PROPERTIES LABELS slurm TIMEOUT 600 COST 1000)
