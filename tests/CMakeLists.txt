@@ -31,7 +31,8 @@ set_tests_properties(deploy_files PROPERTIES
   ENVIRONMENT "TCOPT_BINARY=$<TARGET_FILE:tcopt>" LABELS deploy TIMEOUT 120)
 
 # Slurm end to end: a private single-node cluster (munge, slurmctld, slurmd) runs
-# deploy/slurm/tcopt-allocation.sbatch, once to the end and once with a worker step cancelled.
+# deploy/slurm/tcopt-allocation.sbatch (once to the end, once with a worker step cancelled)
+# and deploy/slurm/tcopt-workers.sbatch (an array joining a coordinator outside Slurm).
 add_test(NAME slurm_allocation
   COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_allocation_test.sh
           $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})

@@ -3,7 +3,9 @@
 # started for this test (munge, slurmctld, slurmd from Debian; own key, config, ports and
 # state in a temporary directory; every daemon stopped by its pid at the end, also on failure):
 #  1. a small real sweep runs to completion: every job has an ok result;
-#  2. the same script again, and worker step 0 is cancelled (scancel of the job step) while
+#  2. a coordinator started outside Slurm, workers from deploy/slurm/tcopt-workers.sbatch as a
+#     job array joining it: the same sweep, sent by a client, completes;
+#  3. the allocation script again, and worker step 0 is cancelled (scancel of the job step) while
 #     it holds a job that is being evaluated: the coordinator re-dispatches that job to the
 #     other worker and every job completes exactly once.
 # Everything binds to 127.0.0.1. Fails (does not skip) when Slurm is missing or cannot start.
@@ -32,8 +34,11 @@ show_logs() {
   return 0
 }
 
+coordinator_pid=""
 cleanup() {
   set +e
+  # The coordinator of the worker-array phase runs outside Slurm.
+  if [ -n "$coordinator_pid" ]; then kill "$coordinator_pid"; wait "$coordinator_pid"; fi
   # Cancels what is left in the cluster, then stops every process it started, by pid.
   bash "$src/deploy/slurm/ci/single-node-cluster.sh" stop "$cluster"
   if [ "$ok_to_remove" = 1 ]; then rm -rf "$work"; else echo "test files kept in $work"; fi
@@ -85,11 +90,10 @@ wait_for_job() {  # wait_for_job ID SECONDS
   fail "Slurm job $1 still in the queue after $2 s"
 }
 
-# check_results RUN_NAME EXPECTED: the batch script exited 0, results.csv has EXPECTED rows,
-# all ok, no coefficient set twice, and the coordinator recorded EXPECTED results, one per job.
+# check_results RUN_NAME EXPECTED: RUN_NAME/sweep/results.csv has EXPECTED rows, all ok, no
+# coefficient set twice, and the coordinator recorded EXPECTED results, one per job.
 check_results() {
   local run="$work/$1" csv="$work/$1/sweep/results.csv" rows ok distinct
-  grep -q "exited with 0" "$work/$1.out" || fail "$1: the sweep in the batch script did not exit 0"
   [ -f "$csv" ] || fail "$1: no $csv"
   read -r rows ok distinct < <(awk -F, '
     NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "status") s = i; if ($i ~ /^coef_[0-9]+$/) a = a " " i }
@@ -115,11 +119,45 @@ t0=$(date +%s)
 expected_small=$(cat "$data/slurm-grid-small.count")
 job=$(submit small "$data/slurm-case.json" "$data/slurm-grid-small.txt") || fail "sbatch refused the small sweep"
 wait_for_job "$job" 300
+grep -q "exited with 0" "$work/small.out" || fail "small: the sweep in the batch script did not exit 0"
 check_results small "$expected_small"
 echo "small sweep (Slurm job $job): $expected_small of $expected_small jobs ok, each once," \
   "in $(($(date +%s) - t0)) s"
 
-# 2. Worker step 0 cancelled while a job it holds is being evaluated.
+# 2. A long-lived coordinator outside Slurm, workers from a job array
+# (deploy/slurm/tcopt-workers.sbatch) joining it, the sweep a client of that coordinator.
+t0=$(date +%s)
+run="$work/array"
+mkdir -p "$run/log"
+"$tcopt" keys --out "$run/keys" >/dev/null
+port=$((26000 + 2 * (RANDOM % 3000)))
+"$tcopt" coordinator --bind "tcp://127.0.0.1:$port" --api "tcp://127.0.0.1:$((port + 1))" \
+  --store "$run/store" --keys "$run/keys" --log-level debug >"$run/log/coordinator.log" 2>&1 &
+coordinator_pid=$!
+job=$(sbatch --parsable --array=0-1 --job-name=tcopt-test-array \
+  --output="$run/log/worker-%a.log" "$src/deploy/slurm/tcopt-workers.sbatch" \
+  "tcp://127.0.0.1:$port" "$run/keys") || fail "sbatch refused the worker array"
+"$tcopt" sweep "$data/slurm-case.json" --grid "$(cat "$data/slurm-grid-small.txt")" \
+  --to "tcp://127.0.0.1:$((port + 1))" --keys "$run/keys" --out "$run/sweep" --timeout-s 300 \
+  >"$work/array.out" 2>&1 || fail "array: the sweep through the long-lived coordinator failed"
+check_results array "$expected_small"
+for task in 0 1; do
+  grep -q "coordinator: worker slurm-${job}-$task joined" "$run/log/coordinator.log" ||
+    fail "array: task $task of Slurm job $job never joined the coordinator"
+done
+others=$(grep -E "coordinator: job [0-9]+ [a-z_]+ from " "$run/log/coordinator.log" |
+  grep -vcE "from slurm-${job}-[01]\$" || true)
+[ "$others" -eq 0 ] || fail "array: $others result(s) from workers outside the array"
+scancel "$job" || fail "scancel of the worker array $job failed"
+wait_for_job "$job" 60
+kill -0 "$coordinator_pid" 2>/dev/null || fail "array: the coordinator died with its workers"
+kill "$coordinator_pid"
+wait "$coordinator_pid" || fail "array: the coordinator did not stop cleanly on SIGTERM"
+coordinator_pid=""
+echo "worker array (Slurm job $job, 2 tasks) joined a coordinator outside Slurm:" \
+  "$expected_small of $expected_small jobs ok, each once, in $(($(date +%s) - t0)) s"
+
+# 3. Worker step 0 cancelled while a job it holds is being evaluated.
 t0=$(date +%s)
 expected=$(cat "$data/slurm-grid-cancel.count")
 job=$(submit cancel "$src/cases/paper-route.json" "$data/slurm-grid-cancel.txt") || fail "sbatch refused the second sweep"
@@ -154,6 +192,7 @@ scancel "$step" || fail "scancel $step failed"
 echo "cancelled job step $step (worker $worker0) while it evaluated job $victim"
 
 wait_for_job "$job" 400
+grep -q "exited with 0" "$work/cancel.out" || fail "cancel: the sweep in the batch script did not exit 0"
 check_results cancel "$expected"
 lost=$(grep -oE "coordinator: worker $worker0 lost \(.*\); [1-9][0-9]* job\(s\) to re-dispatch" "$log") ||
   fail "the coordinator did not report worker $worker0 lost with jobs to re-dispatch"
