@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Starts (or stops) a private single-node Slurm cluster on this machine for tests:
 # its own munge key and socket, its own slurm.conf, state and logs under one directory,
-# no systemd. Every daemon's pid is recorded so `stop` ends exactly what `start` began.
+# no systemd. The daemons run as the calling user (root is not needed; jobs then run as that
+# user only). Every daemon's pid is recorded so `stop` ends exactly what `start` began.
 #
 #   single-node-cluster.sh start DIR   -> prints `export SLURM_CONF=DIR/slurm.conf`
 #   single-node-cluster.sh stop DIR    -> cancels its jobs, stops its daemons and what they run
@@ -95,8 +96,8 @@ slurmd_port=$(( ctld_port + 1 ))
 cat > "$dir/slurm.conf" <<CONF
 ClusterName=tcopt-test
 SlurmctldHost=$node(127.0.0.1)
-SlurmUser=root
-SlurmdUser=root
+SlurmUser=$(id -un)
+SlurmdUser=$(id -un)
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
 AuthType=auth/munge
