@@ -313,6 +313,48 @@ int WheelRailGeometry::scan_minima(const SidePose& p, double* s_out, int max_out
   return n_out;
 }
 
+double WheelRailGeometry::highest_gap_between(const SidePose& p, double s_lo, double s_hi,
+                                              double enough_m) const noexcept {
+  const double c = std::cos(p.roll_rad), sn = std::sin(p.roll_rad);
+  const auto gap = [&](double x) {
+    return gap_at(wheel_, rail_surface_, half_taping_m_, r0_m_, p.u_m, p.w_m, c, sn, x);
+  };
+  const double step = setup_.wheel_scan_step_m;
+  double best_x = s_lo, best = -kInf;
+  for (double x = s_lo + step; x < s_hi; x += step) {
+    const double g = gap(x).gap;
+    if (g > enough_m) return g;
+    if (g > best) {
+      best = g;
+      best_x = x;
+    }
+  }
+  if (best == -kInf) {  // the points are closer than one step: refine from the midpoint
+    best_x = 0.5 * (s_lo + s_hi);
+  }
+  // Safeguarded Newton on dg/dS = 0 for the maximum inside the samples around the best one
+  // (dg/dS > 0 left of it, < 0 right of it); bisection where Newton leaves the bracket.
+  double a = std::max(s_lo, best_x - step), b = std::min(s_hi, best_x + step), x = best_x;
+  double highest = std::max(best, gap(x).gap);
+  for (int it = 0; it < 60 && b - a > 1e-11; ++it) {
+    const GapDerivatives d = gap(x);
+    highest = std::max(highest, d.gap);
+    if (d.slope > 0) {
+      a = x;
+    } else {
+      b = x;
+    }
+    double next = 0.5 * (a + b);
+    if (d.second < 0) {
+      const double newton = x - d.slope / d.second;
+      if (std::abs(d.slope / d.second) < 1e-11) break;
+      if (newton > a && newton < b) next = newton;
+    }
+    x = next;
+  }
+  return std::max(highest, gap(x).gap);
+}
+
 void WheelRailGeometry::keep_closest(const SidePose& p, const double* s, int n, WheelContacts* out,
                                      double max_gap_m) const noexcept {
   std::array<ContactPoint, kMaxCandidates> all;
@@ -321,8 +363,40 @@ void WheelRailGeometry::keep_closest(const SidePose& p, const double* s, int n, 
   std::sort(all.begin(), all.begin() + m,
             [](const ContactPoint& a, const ContactPoint& b) { return a.gap_m < b.gap_m; });
   out->count = 0;
+  out->hump_gap_m = kInf;
   for (int k = 0; k < m && out->count < kMaxContactsPerWheel; ++k) {
     if (all[k].gap_m <= max_gap_m) out->points[out->count++] = all[k];
+  }
+  if (out->count > 0) out->points[0].loaded_penetration_m = out->points[0].penetration_m;
+  if (out->count < 2) return;
+  // The hump between the two points decides whether they are two contacts (a hump more than
+  // kMergeHumpM above the higher gap) and how the second shares the load. Its exact height
+  // is only needed while it stays below kMergeHumpM (joined overlaps); above, any sample
+  // that proves it is enough.
+  ContactPoint& first = out->points[0];
+  ContactPoint& second = out->points[1];
+  const double g1 = first.gap_m, g2 = second.gap_m;
+  const double hump = highest_gap_between(p, std::min(first.wheel_s_m, second.wheel_s_m),
+                                          std::max(first.wheel_s_m, second.wheel_s_m),
+                                          std::max(kMergeHumpM, g2 + kMergeHumpM));
+  if (hump - g2 < kMergeHumpM) {  // a ripple, not a second contact
+    out->count = 1;
+    return;
+  }
+  out->hump_gap_m = hump;
+  second.loaded_penetration_m = second.penetration_m;
+  // With the effective hump h = hump - kMergeHumpM below zero the two overlaps are one region
+  // and its depth below zero, -h, would be counted twice; it is shared in proportion to each
+  // point's depth below the hump, d_i = h - g_i: vertical approaches d_i - h·d_i/(d1 + d2).
+  // The second's share vanishes where it is born or merges into the first (h = g2, d2 = 0),
+  // both are at their full penetration at h = 0, and the rule is symmetric in the two
+  // points, so they can swap places as the closer one without a jump.
+  const double h = hump - kMergeHumpM;
+  if (h < 0.0) {
+    const double d1 = h - g1, d2 = std::max(0.0, h - g2);
+    const double approach1 = d1 - h * d1 / (d1 + d2), approach2 = d2 - h * d2 / (d1 + d2);
+    first.loaded_penetration_m = first.penetration_m * (approach1 / -g1);
+    second.loaded_penetration_m = second.penetration_m * (approach2 / -g2);
   }
 }
 

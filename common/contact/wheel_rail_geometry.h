@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "common/contact/contact_setup.h"
@@ -47,9 +48,15 @@ struct ContactPoint {
   /// Vertical gap (m) between wheel and rail at this point; negative = interpenetration.
   double gap_m = 0.0;
   /// Normal approach of the two bodies (m): max(0, -gap) * cos(contact angle), the
-  /// first-order normal interpenetration for a small overlap. Feed it to the Hertz
-  /// load-approach law for the normal force.
+  /// first-order normal interpenetration for a small overlap (pure geometry).
   double penetration_m = 0.0;
+  /// The approach (m, >= 0) this point's normal force is computed from: penetration_m,
+  /// except where the wheel's two points lie in one joined overlap (the hump of the gap
+  /// between them, WheelContacts::hump_gap_m, below zero). The depth of the joined part is
+  /// then shared between them in proportion to their depths below the hump, so a point's
+  /// load goes to zero continuously where it is born or merges into the other, and the
+  /// wheel's total normal force stays continuous in the pose (docs/contact.md).
+  double loaded_penetration_m = 0.0;
   /// Contact angle (rad) in the track's cross-section, sign as in the frame notes.
   double contact_angle_rad = 0.0;
   /// Rolling radius (m): distance of the wheel's contact point from the axle.
@@ -72,6 +79,11 @@ struct ContactPoint {
 struct WheelContacts {
   int count = 0;
   std::array<ContactPoint, kMaxContactsPerWheel> points{};
+  /// With two points: the largest gap (m) on the wheel profile between them, the hump that
+  /// separates them (> both gaps by at least 1 µm, else they are one point). Exact while it
+  /// is below 1 µm; above, it may be any sampled gap that proves the hump is higher.
+  /// +infinity with fewer than two points.
+  double hump_gap_m = std::numeric_limits<double>::infinity();
 };
 
 struct WheelsetContacts {
@@ -170,6 +182,11 @@ class WheelRailGeometry {
   double lowest_gap(const SidePose& p) const noexcept;
   void fill_point(const SidePose& p, double s_m, ContactPoint* c) const noexcept;
   double refine_minimum(const SidePose& p, double s_lo, double s_hi, double s_start) const noexcept;
+  // Largest gap between S = s_lo and s_hi (s_lo < s_hi). Samples at the scan spacing and
+  // returns the first sample above `enough_m` as soon as one is found (the caller needs no
+  // more); otherwise the highest sample's local maximum refined by Newton's method.
+  double highest_gap_between(const SidePose& p, double s_lo, double s_hi,
+                             double enough_m) const noexcept;
   RigidContact solve_rigid(double lateral_m, double rest_height_m) const;
 
   Profile wheel_;

@@ -39,8 +39,8 @@ Evaluation evaluate(const cases::Case& c, std::span<const double> coefficients,
   const vehicle::TrackRouteGeometry geometry(route);
   const auto contact = make_contact_geometry(c.vehicle, c.track);
   Evaluation e;
-  const RunInputs inputs{geometry, route.length(), c.speed,     c.vehicle,
-                         c.track,  *contact,       c.simulation};
+  const RunInputs inputs{geometry, route.length(), c.speed,      c.vehicle,
+                         c.track,  *contact,       c.simulation, c.gravity};
   e.run = run_simulation(inputs, on_output);
   const track::CriteriaMaxima m = track::criteria_maxima(route, c.speed, 0.05, c.gravity);
   e.criteria = {{"a_mps2", m.a.value},

@@ -107,6 +107,7 @@ RunResult run_simulation(const RunInputs& in,
   model_options.speed_mps = in.speed_mps;
   model_options.start_arc_length_m = start;
   model_options.fastsim = set.fastsim;
+  model_options.gravity_mps2 = in.gravity_mps2;
   vehicle::VehicleTrackModel model(in.vehicle, in.track, in.contact, in.route, model_options);
 
   const auto finish = [&](RunStatus status, std::string message) {

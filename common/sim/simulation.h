@@ -27,6 +27,8 @@ struct RunInputs {
   const vehicle::TrackParameters& track;
   const contact::WheelRailGeometry& contact;
   SimulationSettings settings;
+  /// Gravitational acceleration g in m/s², > 0 (the case's gravity_mps2).
+  double gravity_mps2 = vehicle::kGravity;
 };
 
 /// One sample of a run, handed to the history writer every output step.

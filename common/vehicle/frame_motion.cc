@@ -6,7 +6,7 @@
 
 namespace tcopt::vehicle {
 
-FrameMotion frame_motion(const FrameGeometry& g, double v) {
+FrameMotion frame_motion(const FrameGeometry& g, double v, double gravity) {
   FrameMotion m;
   const double phi = g.cant_angle_rad;
   const double c = std::cos(phi), s = std::sin(phi);
@@ -27,7 +27,7 @@ FrameMotion frame_motion(const FrameGeometry& g, double v) {
   const double a_vert = v * v * g.height_curvature_1pm;
   m.velocity = Eigen::Vector3d(v, vz * s, vz * c);
   m.acceleration = Eigen::Vector3d(0.0, a_lat * c + a_vert * s, -a_lat * s + a_vert * c);
-  m.gravity = Eigen::Vector3d(0.0, -kGravity * s, -kGravity * c);
+  m.gravity = Eigen::Vector3d(0.0, -gravity * s, -gravity * c);
   return m;
 }
 

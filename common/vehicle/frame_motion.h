@@ -37,7 +37,9 @@ struct FrameMotion {
 inline constexpr double kGravity = 9.80665;
 
 /// The frame's motion at speed `speed_mps` (>= 0) from the route's geometry, with every term
-/// of docs/model.md Sec. 2 ("Motion of a track frame at speed v").
-FrameMotion frame_motion(const FrameGeometry& geometry, double speed_mps);
+/// of docs/model.md Sec. 2 ("Motion of a track frame at speed v"); `gravity_mps2` (> 0) is
+/// the magnitude of the gravitational acceleration, pointing down the inertial Z axis.
+FrameMotion frame_motion(const FrameGeometry& geometry, double speed_mps,
+                         double gravity_mps2 = kGravity);
 
 }  // namespace tcopt::vehicle

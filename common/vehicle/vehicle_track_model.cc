@@ -108,6 +108,10 @@ VehicleTrackModel::VehicleTrackModel(const VehicleParameters& vehicle, const Tra
                          std::to_string(options_.speed_mps));
   }
   require_finite("case.start_arc_length_m", options_.start_arc_length_m);
+  if (!(options_.gravity_mps2 > 0.0) || !std::isfinite(options_.gravity_mps2)) {
+    throw InputError("case.gravity_mps2", "must be a finite acceleration > 0 m/s^2, got " +
+                                              std::to_string(options_.gravity_mps2));
+  }
   rest_height_m_ = contact_.rest_height_m();
   const contact::RigidContact centred = contact_.rigid_contact(0.0);
   rest_radius_m_ = centred.contacts.left.points[0].rolling_radius_m;
@@ -137,9 +141,10 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
 
     // Frames: car body at s, leading wheelset at s + a, trailing at s − a.
     const double s_body = options_.start_arc_length_m + v * t_s;
-    const FrameMotion body_frame = frame_motion(route_.at(s_body), v);
-    const std::array<FrameMotion, 2> ws_frame = {frame_motion(route_.at(s_body + a), v),
-                                                 frame_motion(route_.at(s_body - a), v)};
+    const double g = options_.gravity_mps2;
+    const FrameMotion body_frame = frame_motion(route_.at(s_body), v, g);
+    const std::array<FrameMotion, 2> ws_frame = {frame_motion(route_.at(s_body + a), v, g),
+                                                 frame_motion(route_.at(s_body - a), v, g)};
 
     // Car body kinematics.
     Kinematics body;
@@ -188,7 +193,7 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
     // Suspension: four axle boxes, deflection on the body's axes (docs/model.md Sec. 4).
     Wrench body_wrench;
     std::array<Wrench, 2> ws_wrench;
-    const double preload_n = bp.mass_kg * kGravity / 4.0;
+    const double preload_n = bp.mass_kg * g / 4.0;
     const Vec3 stiffness(sp.stiffness_x_npm, sp.stiffness_y_npm, sp.stiffness_z_npm);
     const Vec3 damping(sp.damping_x_nspm, sp.damping_y_nspm, sp.damping_z_nspm);
     for (std::size_t i = 0; i < 2; ++i) {
@@ -247,7 +252,7 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
         if (wheel_out) *wheel_out = WheelOutput{};
         for (int k = 0; k < wheel.count; ++k) {
           const contact::ContactPoint& cp = wheel.points[k];
-          if (!(cp.penetration_m > 0.0)) continue;
+          if (!(cp.loaded_penetration_m > 0.0)) continue;
           const double gamma = cp.contact_angle_rad;
           const Vec3 n(0.0, -sigma * std::sin(gamma), std::cos(gamma));
           const Vec3 t_y(0.0, n.z(), -n.y());
@@ -261,8 +266,8 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
           double curv_b = 0.5 * (cp.wheel_curvature_lateral_1pm + cp.rail_curvature_lateral_1pm);
           curv_a = std::max({curv_a, kMinCurvature_1pm, kMinCurvatureRatio * curv_b});
           curv_b = std::max({curv_b, kMinCurvature_1pm, kMinCurvatureRatio * curv_a});
-          const contact::HertzContact hz =
-              contact::hertz_from_approach(curv_a, curv_b, cp.penetration_m, contact_modulus_pa_);
+          const contact::HertzContact hz = contact::hertz_from_approach(
+              curv_a, curv_b, cp.loaded_penetration_m, contact_modulus_pa_);
           contact::FastsimInput fin;
           fin.a_m = hz.a_m;
           fin.b_m = hz.b_m;
@@ -283,7 +288,7 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
             ContactPointOutput& po = wheel_out->points[k];
             po.active = true;
             po.normal_force_n = hz.normal_force_N;
-            po.penetration_m = cp.penetration_m;
+            po.penetration_m = cp.loaded_penetration_m;
             po.contact_angle_rad = gamma;
             po.wheel_s_m = cp.wheel_s_m;
             po.rail_lateral_m = cp.rail_lateral_m;
@@ -379,7 +384,8 @@ std::vector<double> VehicleTrackModel::equilibrium_state() const {
   std::vector<double> y(state::kSize, 0.0);
   // Initial guess from the static loads: track deflected by half the weight per wheelset,
   // wheels pressed in by the Hertz approach of their share.
-  const double weight_per_ws = (0.5 * vehicle_.body.mass_kg + vehicle_.wheelset.mass_kg) * kGravity;
+  const double weight_per_ws =
+      (0.5 * vehicle_.body.mass_kg + vehicle_.wheelset.mass_kg) * options_.gravity_mps2;
   const double z_track = -weight_per_ws / track_.vertical.stiffness_npm;
   double approach = 1e-4;
   {

@@ -62,6 +62,9 @@ struct ModelOptions {
   double start_arc_length_m = 0.0;
   /// FASTSIM grid.
   contact::FastsimOptions fastsim;
+  /// Gravitational acceleration g, m/s², finite and > 0: the weight of every body, the
+  /// suspension's static preload and the cant's lateral component all scale with it.
+  double gravity_mps2 = kGravity;
 };
 
 /// The vehicle–track model of docs/model.md as a first-order ODE (state layout in

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/util/input_error.h"
 #include "common/vehicle/state_layout.h"
 #include "common/vehicle/vehicle_track_model.h"
 #include "tests/vehicle/model_fixture.h"
@@ -20,9 +21,10 @@ struct Loads {
 };
 
 Loads loads_at_equilibrium(const ModelFixture& f, const RouteGeometry& route, double speed_mps,
-                           std::vector<double>* state = nullptr) {
+                           std::vector<double>* state = nullptr, double gravity_mps2 = kGravity) {
   ModelOptions options;
   options.speed_mps = speed_mps;
+  options.gravity_mps2 = gravity_mps2;
   VehicleTrackModel model(f.vehicle, f.track, *f.contact, route, options);
   const std::vector<double> y = model.equilibrium_state();
   std::vector<double> ydot(y.size());
@@ -74,6 +76,41 @@ TEST(Equilibrium, StaticDeflectionsFollowTheSpringRates) {
   // The preloaded suspension leaves the body at the wheelsets' height (no spring deflection).
   EXPECT_NEAR(y[state::kBodyZ], y[state::wheelset(0) + state::kWsZ], 1e-7);
   EXPECT_NEAR(y[state::wheelset(0) + state::kWsY], 0.0, 1e-9);
+}
+
+TEST(Equilibrium, WheelLoadsAndTrackDeflectionScaleWithGravity) {
+  const ModelFixture f;
+  const track::Route route = testing::straight_route(100.0);
+  const TrackRouteGeometry geometry(route);
+  // Weight balance m·g at a gravity other than the standard one: every load follows g.
+  for (const double g : {0.5 * kGravity, 1.5 * kGravity}) {
+    std::vector<double> y;
+    const Loads loads = loads_at_equilibrium(f, geometry, 1.0, &y, g);
+    const double weight = f.total_weight_n() * g / kGravity;
+    EXPECT_NEAR(loads.total, weight, 0.005 * weight) << "g = " << g;
+    const double q_ws = (f.vehicle.body.mass_kg / 2.0 + f.vehicle.wheelset.mass_kg) * g;
+    EXPECT_NEAR(y[state::track(0) + 1], -q_ws / f.track.vertical.stiffness_npm,
+                1e-3 * q_ws / f.track.vertical.stiffness_npm)
+        << "g = " << g;
+    // The suspension's preload follows g too: the body is again at the wheelsets' height.
+    EXPECT_NEAR(y[state::kBodyZ], y[state::wheelset(0) + state::kWsZ], 1e-7) << "g = " << g;
+  }
+}
+
+TEST(Equilibrium, AZeroOrNonFiniteGravityIsRejectedWithItsField) {
+  const ModelFixture f;
+  const track::Route route = testing::straight_route(100.0);
+  const TrackRouteGeometry geometry(route);
+  for (const double g : {0.0, -9.81, std::nan("")}) {
+    ModelOptions options;
+    options.gravity_mps2 = g;
+    try {
+      VehicleTrackModel model(f.vehicle, f.track, *f.contact, geometry, options);
+      ADD_FAILURE() << "g = " << g << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "case.gravity_mps2");
+    }
+  }
 }
 
 // The seed's circle: R = 600 m, H = 0.16 m on 2b = 1.5 m.
