@@ -126,6 +126,7 @@ Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_
   // with no Jacobian function given, the dense Jacobian comes from difference quotients.
   d.check(CVodeSetLinearSolver(d.cvode, d.linear_solver, d.matrix), "CVodeSetLinearSolver");
   if (options.max_step_s > 0.0) d.check(CVodeSetMaxStep(d.cvode, options.max_step_s), "MaxStep");
+  if (options.min_step_s > 0.0) d.check(CVodeSetMinStep(d.cvode, options.min_step_s), "MinStep");
   // Without this CVODE stops after 10 failures of the RHS to evaluate in one step.
   d.check(CVodeSetMaxConvFails(d.cvode, 20), "CVodeSetMaxConvFails");
 }

@@ -17,6 +17,7 @@ void IntegratorOptions::validate(const std::string& path) const {
                      "is " + std::to_string(max_steps) + "; it must be at least 1");
   }
   require_positive(name("wall_clock_limit_s"), wall_clock_limit_s);
+  require_in_range(name("min_step_s"), min_step_s, 0.0, 1e-3);
 }
 
 }  // namespace tcopt::sim

@@ -21,6 +21,11 @@ struct IntegratorOptions {
   /// Wall-clock budget of one run in s; reaching it ends the run with status timeout.
   /// Must be positive.
   double wall_clock_limit_s = 60.0;
+  /// Smallest internal step in s. A step that must shrink below it (the right-hand side
+  /// keeps failing, or Newton's iteration keeps diverging) ends the run with status
+  /// solver_failed at once instead of creeping on with ever smaller steps until max_steps.
+  /// Far below any time scale of the vehicle-track model. Must be in [0, 1e-3].
+  double min_step_s = 1e-12;
 
   /// Throws InputError naming the field (prefixed by `path`, e.g. "case.solver"), its value
   /// and the allowed range.

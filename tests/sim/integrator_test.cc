@@ -99,6 +99,9 @@ TEST(IntegratorOptions, EachBadFieldIsNamed) {
   o = {};
   o.wall_clock_limit_s = 0.0;
   EXPECT_EQ(field_of(o), "case.solver.wall_clock_limit_s");
+  o = {};
+  o.min_step_s = -1e-12;
+  EXPECT_EQ(field_of(o), "case.solver.min_step_s");
 }
 
 TEST(Integrator, StiffLinearSystemMatchesItsExactSolution) {
@@ -150,6 +153,9 @@ TEST(Integrator, NonFiniteRightHandSideEndsWithSolverFailed) {
   const AdvanceResult result = integrator.advance_to(1.0);
   EXPECT_EQ(result.status, RunStatus::kSolverFailed);
   EXPECT_FALSE(result.message.empty());
+  // It fails where the steps collapse against t = 0.5 (the smallest step), not after
+  // creeping towards it for the whole step budget.
+  EXPECT_LT(integrator.statistics().steps, 10'000);
   // It stays failed and says so again rather than continuing.
   EXPECT_EQ(integrator.advance_to(2.0).status, RunStatus::kSolverFailed);
 }
