@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -121,6 +122,30 @@ VehicleTrackModel::VehicleTrackModel(const VehicleParameters& vehicle, const Tra
   shear_modulus_pa_ = e / (2.0 * (1.0 + nu));
 }
 
+const VehicleTrackModel::ContactCacheEntry* VehicleTrackModel::contact_cache_lookup(
+    std::size_t wheelset, const ContactKey& key) const {
+  auto& slots = contact_cache_[wheelset];
+  const auto same = [&](const ContactCacheEntry& e) {
+    return e.valid && std::memcmp(e.key.data(), key.data(), sizeof(double) * key.size()) == 0;
+  };
+  if (same(slots[0])) return &slots[0];
+  if (same(slots[1])) {
+    // Found again: the state the Jacobian is formed about. It moves to the slot that later
+    // misses do not overwrite.
+    std::swap(slots[0], slots[1]);
+    return &slots[0];
+  }
+  return nullptr;
+}
+
+void VehicleTrackModel::contact_cache_store(std::size_t wheelset, const ContactKey& key,
+                                            const std::array<double, 9>& wrench) const {
+  ContactCacheEntry& e = contact_cache_[wheelset][1];
+  e.key = key;
+  e.wrench = wrench;
+  e.valid = true;
+}
+
 bool VehicleTrackModel::derivatives(double t_s, const double* y, double* ydot) {
   return evaluate(t_s, y, ydot, nullptr);
 }
@@ -237,6 +262,32 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
           std::abs(pose.vertical_m) > 0.05) {
         return false;
       }
+      // A wheelset's contact forces depend only on time and its own and its track's
+      // coordinates: the difference-quotient Jacobian moves one coordinate at a time, so
+      // most of its evaluations find them unchanged (docs/model.md Sec. 9).
+      ContactKey key{};
+      if (!out) {
+        key = {t_s,
+               q(o + state::kWsY),
+               q(o + state::kWsZ),
+               q(o + state::kWsRoll),
+               q(o + state::kWsYaw),
+               qd(o + state::kWsY),
+               qd(o + state::kWsZ),
+               qd(o + state::kWsRoll),
+               qd(o + state::kWsYaw),
+               y[state::spin(i)],
+               q(t),
+               q(t + 1),
+               qd(t),
+               qd(t + 1)};
+        if (const ContactCacheEntry* hit = contact_cache_lookup(i, key)) {
+          contact_on_ws[i].force_F = Vec3(hit->wrench[0], hit->wrench[1], hit->wrench[2]);
+          contact_on_ws[i].moment_F = Vec3(hit->wrench[3], hit->wrench[4], hit->wrench[5]);
+          track_force_F[i] = Vec3(hit->wrench[6], hit->wrench[7], hit->wrench[8]);
+          continue;
+        }
+      }
       contact::WheelsetContacts wc;
       contact_.contacts(pose, &wc, 0.0);
       const FrameMotion& f = ws_frame[i];
@@ -309,6 +360,13 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
         }
       }
       track_force_F[i] = on_track;
+      if (!out) {
+        const Vec3& fc = contact_on_ws[i].force_F;
+        const Vec3& mc = contact_on_ws[i].moment_F;
+        contact_cache_store(i, key,
+                            {fc.x(), fc.y(), fc.z(), mc.x(), mc.y(), mc.z(), on_track.x(),
+                             on_track.y(), on_track.z()});
+      }
     }
 
     // Car body equations.

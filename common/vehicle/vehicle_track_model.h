@@ -104,6 +104,19 @@ class VehicleTrackModel final : public sim::OdeSystem {
   // every acceleration is below 1e-6.
   bool newton_equilibrium(std::vector<double>& y) const;
 
+  // Contact forces of one wheelset, remembered for the inputs they were computed from: time
+  // and the wheelset's and its track's 13 coordinates, compared bit for bit, so a hit gives
+  // exactly what a fresh computation would.
+  using ContactKey = std::array<double, 14>;
+  struct ContactCacheEntry {
+    ContactKey key{};
+    bool valid = false;
+    std::array<double, 9> wrench{};  // force and moment on the wheelset, force on the track
+  };
+  const ContactCacheEntry* contact_cache_lookup(std::size_t wheelset, const ContactKey& key) const;
+  void contact_cache_store(std::size_t wheelset, const ContactKey& key,
+                           const std::array<double, 9>& wrench) const;
+
   const VehicleParameters& vehicle_;
   const TrackParameters& track_;
   const contact::WheelRailGeometry& contact_;
@@ -113,6 +126,9 @@ class VehicleTrackModel final : public sim::OdeSystem {
   double rest_radius_m_ = 0.0;
   double contact_modulus_pa_ = 0.0;
   double shear_modulus_pa_ = 0.0;
+  // [wheelset][0: the entry found again most recently, 1: the latest computed]. Makes
+  // evaluate() unsafe to call from two threads on one model at once.
+  mutable std::array<std::array<ContactCacheEntry, 2>, 2> contact_cache_{};
 };
 
 }  // namespace tcopt::vehicle
