@@ -160,7 +160,7 @@ echo "worker array (Slurm job $job, 2 tasks) joined a coordinator outside Slurm:
 # 3. Worker step 0 cancelled while a job it holds is being evaluated.
 t0=$(date +%s)
 expected=$(cat "$data/slurm-grid-cancel.count")
-job=$(submit cancel "$src/cases/paper-route.json" "$data/slurm-grid-cancel.txt") || fail "sbatch refused the second sweep"
+job=$(submit cancel "$data/slurm-case-long.json" "$data/slurm-grid-cancel.txt") || fail "sbatch refused the second sweep"
 log="$work/cancel/log/coordinator.log"
 worker0="slurm-$job-0"
 # unfinished_on_worker0: the first job sent to worker 0 that has no result yet (with one
