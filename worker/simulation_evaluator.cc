@@ -4,6 +4,7 @@
 
 #include "common/case/case.h"
 #include "common/sim/evaluate.h"
+#include "common/sim/model_version.h"
 #include "common/track/route.h"
 #include "common/util/input_error.h"
 
@@ -23,9 +24,7 @@ void put(proto::NamedValues& values, const std::string& name, double value,
 
 }  // namespace
 
-// Change it whenever the model can give another outcome for the same case and coefficients:
-// the campaign store answers identical jobs of the same model version without simulating.
-std::string SimulationEvaluator::model_version() const { return "vehicle-sim-1"; }
+std::string SimulationEvaluator::model_version() const { return sim::kModelVersion; }
 
 void SimulationEvaluator::check(const nlohmann::json& case_content,
                                 const std::vector<double>& coefficients) const {

@@ -1,0 +1,13 @@
+#pragma once
+
+namespace tcopt::sim {
+
+// Names the model's results, not its code: change it in the same commit as any change to
+// the vehicle, track, contact or integration that can give another outcome for the same case
+// and coefficients. The campaign store answers identical jobs of the same model version from
+// its records without simulating, so a stale version would serve the old model's results.
+//   vehicle-sim-1  first simulation jobs
+//   vehicle-sim-2  contact: two points in one overlap share its depth; case gravity used
+inline constexpr const char* kModelVersion = "vehicle-sim-2";
+
+}  // namespace tcopt::sim
