@@ -163,33 +163,30 @@ expected=$(cat "$data/slurm-grid-cancel.count")
 job=$(submit cancel "$data/slurm-case-long.json" "$data/slurm-grid-cancel.txt") || fail "sbatch refused the second sweep"
 log="$work/cancel/log/coordinator.log"
 worker0="slurm-$job-0"
-# unfinished_on_worker0: the first job sent to worker 0 that has no result yet (with one
-# compute thread, the one it is evaluating); empty if none.
-unfinished_on_worker0() {
-  local id
-  for id in $(grep -oE "coordinator: job [0-9]+ -> $worker0\$" "$log" 2>/dev/null | awk '{print $3}'); do
-    grep -qE "coordinator: job $id [a-z_]+ from " "$log" || { echo "$id"; return 0; }
-  done
-}
-victim=""
-deadline=$(($(date +%s) + 240))
-while :; do
-  [ "$(date +%s)" -lt "$deadline" ] || fail "worker 0 was never seen evaluating a job"
-  check_budget "waiting for worker 0 to evaluate a job"
-  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && fail "the sweep ended before worker 0 could be cancelled"
-  victim=$(unfinished_on_worker0)
-  if [ -n "$victim" ]; then
-    # Let the evaluation get under way; cancel if the job is still running.
-    sleep 0.5
-    grep -qE "coordinator: job $victim [a-z_]+ from " "$log" || break
-  else
-    sleep 0.1
-  fi
+# sent_to_worker0 / done_by_worker0: job ids the coordinator sent to worker 0, in order, and
+# those it recorded a result for from worker 0 (its log goes to stderr, unbuffered).
+sent_to_worker0() { grep -oE "coordinator: job [0-9]+ -> $worker0\$" "$log" 2>/dev/null | awk '{print $3}'; }
+done_by_worker0() { grep -oE "coordinator: job [0-9]+ [a-z_]+ from $worker0\$" "$log" 2>/dev/null | awk '{print $3}'; }
+unfinished_on_worker0() { sent_to_worker0 | grep -vxF -f <(done_by_worker0; echo none) || true; }
+
+# The step id first, so that nothing slow stands between seeing a job and cancelling.
+step=""
+while [ -z "$step" ]; do
+  check_budget "waiting for job step tcopt-worker-0"
+  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && fail "Slurm job $job ended before its worker step 0 was seen"
+  step=$(squeue -h -s -j "$job" -o "%i %j" 2>/dev/null | awk '$2 == "tcopt-worker-0" {print $1}')
+  [ -n "$step" ] || sleep 0.1
 done
-step=$(squeue -h -s -j "$job" -o "%i %j" | awk '$2 == "tcopt-worker-0" {print $1}')
-[ -n "$step" ] || fail "no job step tcopt-worker-0 in Slurm job $job"
+while [ -z "$(unfinished_on_worker0)" ]; do
+  check_budget "waiting for worker 0 to be sent a job"
+  grep -q "exited with" "$work/cancel.out" 2>/dev/null && fail "the sweep ended before worker 0 got a job"
+  sleep 0.05
+done
+# Worker 0 holds its jobs (one evaluated, one queued behind it; each takes over a second).
+sleep 0.3
 scancel "$step" || fail "scancel $step failed"
-echo "cancelled job step $step (worker $worker0) while it evaluated job $victim"
+cancelled_at=$(date +%T.%N)
+echo "cancelled job step $step (worker $worker0) at ${cancelled_at:0:12}"
 
 wait_for_job "$job" 400
 grep -q "exited with 0" "$work/cancel.out" || fail "cancel: the sweep in the batch script did not exit 0"
@@ -197,11 +194,20 @@ check_results cancel "$expected"
 lost=$(grep -oE "coordinator: worker $worker0 lost \(.*\); [1-9][0-9]* job\(s\) to re-dispatch" "$log") ||
   fail "the coordinator did not report worker $worker0 lost with jobs to re-dispatch"
 echo "$lost"
-grep -qE "coordinator: job $victim re-queued" "$log" || fail "job $victim was not re-queued"
-requeued=$(grep -oE "coordinator: job [0-9]+ re-queued" "$log" | awk '{print $3}' | tr '\n' ' ')
-finisher=$(grep -oE "coordinator: job $victim [a-z_]+ from [^ ]+" "$log" | awk '{print $NF}')
-[ "$finisher" = "slurm-$job-1" ] || fail "job $victim finished on '$finisher', expected slurm-$job-1"
+# The jobs worker 0 held when it was cancelled: sent to it, no result from it. Worker 0 runs
+# one job at a time in the order received and had finished every job before the first of
+# these, so it was evaluating that one when the step was cancelled.
+mapfile -t interrupted < <(unfinished_on_worker0)
+[ ${#interrupted[@]} -ge 1 ] || fail "worker 0 held no job when it was cancelled (jobs too short?)"
+grep -q "worker $worker0: job j${interrupted[0]}\$" "$work/cancel/log/worker-0.log" ||
+  fail "worker 0 never received job ${interrupted[0]}"
+for id in "${interrupted[@]}"; do
+  grep -qE "coordinator: job $id re-queued" "$log" || fail "job $id of the cancelled worker was not re-queued"
+  finisher=$(grep -oE "coordinator: job $id [a-z_]+ from [^ ]+" "$log" | awk '{print $NF}')
+  [ "$finisher" = "slurm-$job-1" ] || fail "job $id finished on '$finisher', expected slurm-$job-1"
+done
 echo "sweep with a cancelled worker (Slurm job $job): $expected of $expected jobs ok, each" \
-  "completed once; re-queued and re-run on slurm-$job-1: ${requeued% }; in $(($(date +%s) - t0)) s"
+  "completed once; job ${interrupted[0]} was being evaluated on worker 0 when it was cancelled;" \
+  "re-queued and run on slurm-$job-1: ${interrupted[*]}; in $(($(date +%s) - t0)) s"
 ok_to_remove=1
 echo "PASS in $(($(date +%s) - started)) s"
