@@ -182,8 +182,9 @@ while [ -z "$(unfinished_on_worker0)" ]; do
   grep -q "exited with" "$work/cancel.out" 2>/dev/null && fail "the sweep ended before worker 0 got a job"
   sleep 0.05
 done
-# Worker 0 holds its jobs (one evaluated, one queued behind it; each takes over a second).
-sleep 0.3
+# Worker 0 holds its jobs (one evaluated, one queued behind it; each takes about a second or
+# more), so the cancel follows at once: a slow test loop must not let both finish first.
+sleep 0.1
 scancel "$step" || fail "scancel $step failed"
 cancelled_at=$(date +%T.%N)
 echo "cancelled job step $step (worker $worker0) at ${cancelled_at:0:12}"
