@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -71,6 +72,11 @@ struct Broker::Impl {
     Clock::time_point last_seen;
     std::set<std::int64_t> in_flight;
     std::set<std::string> known_cases;
+    /// Send number of every job in flight or not yet known received (job id -> number; 0:
+    /// adopted), to tell from a heartbeat's last_job which jobs the worker has received.
+    std::map<std::int64_t, std::int64_t> sent_order;
+    std::int64_t sent = 0;       ///< jobs sent to this worker
+    std::int64_t confirmed = 0;  ///< every job up to this send number has reached the worker
   };
 
   BrokerOptions options;
@@ -181,6 +187,55 @@ struct Broker::Impl {
     }
   }
 
+  /// Brings the coordinator's view of what `id` holds in line with its heartbeat. A job it
+  /// holds that is still queued here (a coordinator restarted on the store queues every
+  /// unfinished job, or this worker was declared lost too early) is adopted, not run again.
+  /// A job sent to it no later than the last job it confirms receiving, which it no longer
+  /// holds and whose result never came, was lost on the way: it is queued again. Messages
+  /// from one worker arrive in order, so a result always precedes the heartbeat that no
+  /// longer lists its job.
+  void reconcile(const std::string& id, WorkerState& w, const proto::Heartbeat& beat) {
+    std::set<std::int64_t> held;
+    for (const auto& wire : beat.running) {
+      const std::int64_t job_id = job_store_id(wire);
+      if (job_id == 0) continue;
+      held.insert(job_id);
+      if (w.in_flight.contains(job_id) || !queued_ids.contains(job_id)) continue;
+      auto queued = std::find_if(queue.begin(), queue.end(),
+                                 [&](const QueuedJob& q) { return q.id == job_id; });
+      if (queued == queue.end()) continue;
+      spdlog::info("coordinator: job {} adopted from worker {}, which holds it", job_id, id);
+      queued_ids.erase(job_id);
+      w.in_flight.insert(job_id);
+      w.sent_order[job_id] = 0;  // held, so received
+      running.emplace(job_id, std::make_pair(*queued, id));
+      queue.erase(queued);
+    }
+    if (auto last = w.sent_order.find(job_store_id(beat.last_job)); last != w.sent_order.end())
+      w.confirmed = std::max(w.confirmed, last->second);
+    std::vector<std::int64_t> missing;
+    for (const auto job_id : w.in_flight) {
+      const auto order = w.sent_order.find(job_id);
+      if (!held.contains(job_id) && order != w.sent_order.end() && order->second <= w.confirmed)
+        missing.push_back(job_id);
+    }
+    // Send numbers are needed only for jobs in flight and for those not yet confirmed.
+    std::erase_if(w.sent_order, [&](const auto& entry) {
+      return entry.second <= w.confirmed && !w.in_flight.contains(entry.first);
+    });
+    for (const auto job_id : missing) {
+      auto r = running.find(job_id);
+      w.in_flight.erase(job_id);
+      w.sent_order.erase(job_id);
+      if (r == running.end()) continue;
+      spdlog::warn("coordinator: job {} was sent to worker {}, which no longer holds it; re-queued",
+                   job_id, id);
+      QueuedJob job = std::move(r->second.first);
+      running.erase(r);
+      enqueue(std::move(job), true);
+    }
+  }
+
   const nlohmann::json& case_of(const std::string& hash) {
     auto it = cases.find(hash);
     if (it == cases.end()) {
@@ -224,6 +279,7 @@ struct Broker::Impl {
       if (first_of_case) best->known_cases.insert(job.case_hash);
       queued_ids.erase(job.id);
       best->in_flight.insert(job.id);
+      best->sent_order[job.id] = ++best->sent;
       spdlog::debug("coordinator: job {} -> {}", job.id, worker_id);
       running.emplace(job.id, std::make_pair(std::move(job), worker_id));
     }
@@ -290,11 +346,13 @@ struct Broker::Impl {
       }
       return;
     }
-    if (std::holds_alternative<proto::Heartbeat>(m)) {
+    if (auto* beat = std::get_if<proto::Heartbeat>(&m)) {
       if (known == workers.end()) {
         send_to_worker(
             id, proto::Error{std::string(proto::error_code::kUnknownWorker), "send ready first"});
+        return;
       }
+      reconcile(id, known->second, *beat);
       return;
     }
     if (auto* error = std::get_if<proto::Error>(&m)) {
@@ -471,6 +529,11 @@ void Broker::run(const std::atomic<bool>& stop) {
   const auto interval = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(o.heartbeat_interval_s));
   auto next_beat = Clock::now() + interval;
+  // After a restart with unfinished jobs, the workers that were computing them reconnect and
+  // report what they hold within about a liveness period: dispatch waits that long, so that
+  // their jobs are adopted rather than sent to another worker as well.
+  const auto dispatch_from =
+      Clock::now() + (b.queued_ids.empty() ? Clock::duration::zero() : b.liveness_limit());
   while (!stop) {
     const auto wait = std::max(Clock::duration::zero(), next_beat - Clock::now());
     zmq::pollitem_t items[] = {{b.workers_socket.handle(), 0, ZMQ_POLLIN, 0},
@@ -511,11 +574,12 @@ void Broker::run(const std::atomic<bool>& stop) {
       if (now - w.last_seen > b.liveness_limit()) silent.push_back(id);
     }
     for (const auto& id : silent) b.lose_worker(id, "no heartbeat");
-    b.dispatch();
+    if (now >= dispatch_from) b.dispatch();
     if (now >= next_beat) {
       std::vector<std::string> unreachable;
       for (const auto& [id, w] : b.workers) {
-        if (!b.send_to_worker(id, proto::Heartbeat{"coordinator", {}})) unreachable.push_back(id);
+        if (!b.send_to_worker(id, proto::Heartbeat{"coordinator", {}, ""}))
+          unreachable.push_back(id);
       }
       for (const auto& id : unreachable) b.lose_worker(id, "unreachable");
       next_beat = now + interval;

@@ -48,7 +48,11 @@ json body(const Ready& m) {
           {"host", m.host},
           {"pid", m.pid}};
 }
-json body(const Heartbeat& m) { return {{"sender_id", m.sender_id}, {"running", m.running}}; }
+json body(const Heartbeat& m) {
+  json j = {{"sender_id", m.sender_id}, {"running", m.running}};
+  if (!m.last_job.empty()) j["last_job"] = m.last_job;
+  return j;
+}
 json body(const Error& m) { return {{"code", m.code}, {"message", m.message}}; }
 json body(const SubmitRequest& m) {
   json j = {{"case", m.case_content}};
@@ -291,14 +295,16 @@ Message read_body(std::string_view type, JsonReader& r) {
     Heartbeat m;
     m.sender_id = read_id(r, "sender_id");
     const auto& running = r.value("running");
-    if (!running.is_array() || running.size() > static_cast<std::size_t>(kMaxSlots) * 2) {
-      throw InputError(r.field("running"), "must be an array of at most 512 job ids");
+    if (!running.is_array() || running.size() > kMaxHeartbeatJobs) {
+      throw InputError(r.field("running"), "must be an array of at most " +
+                                               std::to_string(kMaxHeartbeatJobs) + " job ids");
     }
     for (std::size_t i = 0; i < running.size(); ++i) {
       json holder = {{"id", running[i]}};
       JsonReader item(holder, r.field("running") + "[" + std::to_string(i) + "]");
       m.running.push_back(read_id(item, "id"));
     }
+    if (r.has("last_job")) m.last_job = read_id(r, "last_job");
     return m;
   }
   if (type == type::kError) {

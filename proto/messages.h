@@ -52,10 +52,14 @@ struct Ready {
   std::int64_t pid = 0;
 };
 
-/// Either direction: "I am alive". A worker lists the jobs it is computing.
+/// Either direction: "I am alive". A worker lists the jobs it holds (received, and whose
+/// result it has not yet sent: queued or computing) and the last job it received, so the
+/// coordinator can adopt jobs it did not know were running (after its restart) and re-queue
+/// jobs sent before `last_job` that the worker no longer holds and never answered.
 struct Heartbeat {
   std::string sender_id;
-  std::vector<std::string> running;
+  std::vector<std::string> running;  ///< at most kMaxHeartbeatJobs
+  std::string last_job;              ///< empty: none received yet (and from the coordinator)
 };
 
 /// Either direction: a refused message or request.

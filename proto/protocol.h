@@ -26,6 +26,7 @@ inline constexpr std::size_t kMaxIdLength = 64;             ///< job and worker 
 inline constexpr std::size_t kMaxNamedValues = 64;          ///< entries in each value map
 inline constexpr std::size_t kMaxTextLength = 4096;         ///< messages, host names
 inline constexpr int kMaxSlots = 256;                       ///< jobs a worker may run at once
+inline constexpr std::size_t kMaxHeartbeatJobs = 512;       ///< job ids in one heartbeat
 /// Results per results_reply (about 300 bytes each): more come with the next request.
 inline constexpr std::size_t kMaxResultsPerReply = 1000;
 
@@ -56,7 +57,7 @@ inline constexpr std::string_view kUnexpected = "unexpected";   ///< valid type,
 inline constexpr std::string_view kNotFound = "not_found";      ///< unknown campaign
 inline constexpr std::string_view kRefused = "refused";         ///< e.g. model version mismatch
 inline constexpr std::string_view kUnknownWorker = "unknown_worker";  ///< announce yourself again
-inline constexpr std::string_view kInternal = "internal";       ///< the coordinator failed
+inline constexpr std::string_view kInternal = "internal";             ///< the coordinator failed
 }  // namespace error_code
 
 }  // namespace tcopt::proto

@@ -1,9 +1,12 @@
 #include "worker/worker.h"
 
+#include <pthread.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -24,6 +27,8 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
+
+int milliseconds(double seconds) { return static_cast<int>(std::lround(seconds * 1000.0)); }
 
 std::string default_worker_id() {
   char host[256] = {};
@@ -64,19 +69,31 @@ struct Worker::Impl {
   zmq::context_t context{1};
   std::string results_endpoint;
 
-  // Jobs waiting for a compute thread, and the ids being computed (for heartbeats).
+  // Jobs waiting for a compute thread.
   std::mutex mutex;
   std::condition_variable wake;
   std::deque<proto::Job> pending;
-  std::set<std::string> running;
   bool stopping = false;
   std::vector<std::thread> threads;
+
+  // Socket thread only. Every job received and whose result has not yet been handed to the
+  // socket: what heartbeats report, so the coordinator can adopt them after its restart and
+  // re-queue the ones missing. A job leaves only when its result is on the socket, so a
+  // heartbeat never omits a job whose result is still to come.
+  std::set<std::string> held;
+  std::string last_job;            // id of the last job received
+  // Results (job id, message) the socket could not take yet, oldest first.
+  std::deque<std::pair<std::string, std::string>> outbox;
+  Clock::time_point last_announce{};
 
   // Cases this worker has been sent, by content hash (valid across reconnections).
   std::map<std::string, std::shared_ptr<const nlohmann::json>> cases;
   std::map<std::string, std::shared_ptr<const nlohmann::json>> job_cases;  // by job id
 
   void compute_loop() {
+    // Computation must not delay the socket thread's heartbeats on a crowded machine.
+    sched_param batch{};
+    pthread_setschedparam(pthread_self(), SCHED_BATCH, &batch);
     zmq::socket_t out(context, zmq::socket_type::push);
     out.set(zmq::sockopt::linger, 0);
     out.connect(results_endpoint);
@@ -89,7 +106,6 @@ struct Worker::Impl {
         if (stopping) return;
         job = std::move(pending.front());
         pending.pop_front();
-        running.insert(job.job_id);
         case_content = job_cases[job.job_id];
         job_cases.erase(job.job_id);
       }
@@ -107,11 +123,13 @@ struct Worker::Impl {
       }
       result.evaluate_s = seconds_since(start);
       const std::string text = proto::encode(result);
-      {
-        std::lock_guard lock(mutex);
-        running.erase(job.job_id);
+      // [job id, result]. Never block here: after run() has returned nobody reads, and the
+      // destructor joins.
+      while (!out.send(zmq::buffer(job.job_id),
+                       zmq::send_flags::sndmore | zmq::send_flags::dontwait)) {
+        std::unique_lock lock(mutex);
+        if (wake.wait_for(lock, std::chrono::milliseconds(10), [&] { return stopping; })) return;
       }
-      // Never block here: after run() has returned nobody reads, and the destructor joins.
       while (!out.send(zmq::buffer(text), zmq::send_flags::dontwait)) {
         std::unique_lock lock(mutex);
         if (wake.wait_for(lock, std::chrono::milliseconds(10), [&] { return stopping; })) return;
@@ -119,9 +137,22 @@ struct Worker::Impl {
     }
   }
 
-  std::vector<std::string> running_ids() {
-    std::lock_guard lock(mutex);
-    return {running.begin(), running.end()};
+  proto::Heartbeat heartbeat() const {
+    proto::Heartbeat beat{id, {}, last_job};
+    for (const auto& job : held) {
+      if (beat.running.size() == proto::kMaxHeartbeatJobs) break;
+      beat.running.push_back(job);
+    }
+    return beat;
+  }
+
+  /// Hands results to the socket, oldest first; keeps what it cannot take yet.
+  void flush_outbox(zmq::socket_t& socket) {
+    while (!outbox.empty()) {
+      if (!socket.send(zmq::buffer(outbox.front().second), zmq::send_flags::dontwait)) return;
+      held.erase(outbox.front().first);
+      outbox.pop_front();
+    }
   }
 
   void send(zmq::socket_t& socket, const proto::Message& m) {
@@ -162,6 +193,8 @@ struct Worker::Impl {
         return true;
       }
       spdlog::debug("worker {}: job {}", id, job->job_id);
+      held.insert(job->job_id);
+      last_job = job->job_id;
       std::lock_guard lock(mutex);
       job_cases[job->job_id] = content;
       pending.push_back(std::move(*job));
@@ -170,8 +203,12 @@ struct Worker::Impl {
     }
     if (auto* error = std::get_if<proto::Error>(&m)) {
       if (error->code == proto::error_code::kUnknownWorker) {
-        spdlog::info("worker {}: coordinator does not know us; announcing again", id);
-        announce(socket);
+        // Several messages sent before the coordinator knew us are answered this way; one
+        // announcement per heartbeat interval is enough.
+        if (seconds_since(last_announce) >= options.heartbeat_interval_s) {
+          spdlog::info("worker {}: coordinator does not know us; announcing again", id);
+          announce(socket);
+        }
         return true;
       }
       spdlog::error("worker {}: coordinator says {}: {}", id, error->code, error->message);
@@ -185,10 +222,14 @@ struct Worker::Impl {
     return true;
   }
 
+  /// Ready, then at once the jobs held, so that a coordinator that restarted adopts them
+  /// before it dispatches anything to this worker.
   void announce(zmq::socket_t& socket) {
     char host[256] = {};
     gethostname(host, sizeof host - 1);
     send(socket, proto::Ready{id, options.threads, evaluator->model_version(), host, getpid()});
+    send(socket, heartbeat());
+    last_announce = Clock::now();
   }
 };
 
@@ -219,64 +260,74 @@ int Worker::run(const std::atomic<bool>& stop) {
   for (int i = 0; i < o.threads; ++i) w.threads.emplace_back([&w] { w.compute_loop(); });
 
   const auto interval = std::chrono::duration<double>(o.heartbeat_interval_s);
-  double backoff_s = o.reconnect_initial_s;
   spdlog::info("worker {}: {} thread(s), model {}, coordinator {}", w.id, o.threads,
                w.evaluator->model_version(), o.connect);
+  // One socket for the worker's life: libzmq reconnects it by itself after a coordinator
+  // restart or a network failure (back-off from reconnect_initial_s doubling to
+  // reconnect_max_s) and keeps what was queued meanwhile, so results finished while the
+  // coordinator was away are delivered when it is back. ZMTP pings from libzmq's I/O thread
+  // end a connection whose peer vanished without closing it, which starts a reconnection.
+  zmq::socket_t socket(w.context, zmq::socket_type::dealer);
+  apply_common_options(socket);
+  socket.set(zmq::sockopt::routing_id, w.id);
+  socket.set(zmq::sockopt::reconnect_ivl, milliseconds(o.reconnect_initial_s));
+  socket.set(zmq::sockopt::reconnect_ivl_max, milliseconds(o.reconnect_max_s));
+  socket.set(zmq::sockopt::heartbeat_ivl, milliseconds(o.heartbeat_interval_s));
+  // At least 10 s, so that a coordinator slowed down on a crowded machine is not cut off.
+  socket.set(zmq::sockopt::heartbeat_timeout,
+             milliseconds(std::max(10.0, 2.0 * o.liveness * o.heartbeat_interval_s)));
+  apply_client_keys(socket, o.keys);
+  socket.connect(o.connect);
+  w.announce(socket);
+  auto last_heard = Clock::now();
+  auto next_beat = Clock::now() + std::chrono::duration_cast<Clock::duration>(interval);
+  bool silent = false;
   while (!stop) {
-    zmq::socket_t socket(w.context, zmq::socket_type::dealer);
-    apply_common_options(socket);
-    socket.set(zmq::sockopt::routing_id, w.id);
-    apply_client_keys(socket, o.keys);
-    socket.connect(o.connect);
-    w.announce(socket);
-    auto last_heard = Clock::now();
-    auto next_beat = Clock::now() + std::chrono::duration_cast<Clock::duration>(interval);
-    bool reconnect = false;
-    while (!stop && !reconnect) {
-      const auto wait = std::max(Clock::duration::zero(), next_beat - Clock::now());
-      zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0},
-                                 {results.handle(), 0, ZMQ_POLLIN, 0}};
-      try {
-        zmq::poll(items, 2, std::chrono::duration_cast<std::chrono::milliseconds>(wait));
-      } catch (const zmq::error_t& e) {
-        if (e.num() != EINTR) throw;
-        continue;
-      }
-      if (items[0].revents & ZMQ_POLLIN) {
-        for (auto& frame : receive_multipart(socket)) {
-          last_heard = Clock::now();
-          backoff_s = o.reconnect_initial_s;
-          if (!w.handle(socket, frame.to_string_view())) return 1;
+    const auto wait = std::max(Clock::duration::zero(), next_beat - Clock::now());
+    zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0},
+                               {results.handle(), 0, ZMQ_POLLIN, 0}};
+    try {
+      zmq::poll(items, 2, std::chrono::duration_cast<std::chrono::milliseconds>(wait));
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR) throw;
+      continue;
+    }
+    if (items[0].revents & ZMQ_POLLIN) {
+      for (auto& frame : receive_multipart(socket)) {
+        last_heard = Clock::now();
+        if (silent) {
+          spdlog::info("worker {}: coordinator heard again", w.id);
+          silent = false;
         }
-      }
-      if (items[1].revents & ZMQ_POLLIN) {
-        zmq::message_t result;
-        while (results.recv(result, zmq::recv_flags::dontwait)) {
-          if (!socket.send(result, zmq::send_flags::dontwait)) {
-            spdlog::warn("worker {}: result could not be queued; reconnecting", w.id);
-            reconnect = true;
-          }
-        }
-      }
-      if (Clock::now() >= next_beat) {
-        w.send(socket, proto::Heartbeat{w.id, w.running_ids()});
-        next_beat += std::chrono::duration_cast<Clock::duration>(interval);
-        if (Clock::now() > next_beat) {
-          next_beat = Clock::now() + std::chrono::duration_cast<Clock::duration>(interval);
-        }
-      }
-      if (seconds_since(last_heard) > o.liveness * o.heartbeat_interval_s) {
-        spdlog::warn("worker {}: coordinator silent for {:.1f} s; reconnecting in {:.2f} s", w.id,
-                     seconds_since(last_heard), backoff_s);
-        reconnect = true;
+        if (!w.handle(socket, frame.to_string_view())) return 1;
       }
     }
-    if (stop) break;
-    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(backoff_s));
-    while (!stop && Clock::now() < until)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    backoff_s = std::min(2.0 * backoff_s, o.reconnect_max_s);
+    if (items[1].revents & ZMQ_POLLIN) {
+      for (auto frames = receive_multipart(results); frames.size() == 2;
+           frames = receive_multipart(results)) {
+        w.outbox.emplace_back(frames[0].to_string(), frames[1].to_string());
+      }
+    }
+    w.flush_outbox(socket);
+    if (Clock::now() >= next_beat) {
+      w.send(socket, w.heartbeat());
+      next_beat += std::chrono::duration_cast<Clock::duration>(interval);
+      if (Clock::now() > next_beat) {
+        next_beat = Clock::now() + std::chrono::duration_cast<Clock::duration>(interval);
+      }
+    }
+    // A silent coordinator may have restarted and not know us: announce again, once per
+    // liveness period, until it answers (its reply is the sign that it is back).
+    if (seconds_since(last_heard) > o.liveness * o.heartbeat_interval_s) {
+      if (!silent) {
+        spdlog::warn(
+            "worker {}: coordinator silent for {:.1f} s; announcing again until it answers", w.id,
+            seconds_since(last_heard));
+      }
+      silent = true;
+      w.announce(socket);
+      last_heard = Clock::now();
+    }
   }
   spdlog::info("worker {}: stopping", w.id);
   return 0;

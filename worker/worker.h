@@ -17,9 +17,11 @@ struct WorkerOptions {
   int threads = 1;
   /// Seconds between heartbeats, in [0.01, 60].
   double heartbeat_interval_s = 1.0;
-  /// Heartbeat intervals without a word from the coordinator before reconnecting, in [2, 100].
+  /// Heartbeat intervals without a word from the coordinator before announcing itself
+  /// again (and again every as many intervals until it answers), in [2, 100].
   int liveness = 5;
-  /// First reconnection delay in s, doubled after each failed attempt, in [0.01, 60].
+  /// First delay in s before libzmq reconnects a lost connection, doubled after each failed
+  /// attempt, in [0.01, 60].
   double reconnect_initial_s = 0.1;
   /// Largest reconnection delay in s, in [reconnect_initial_s, 600].
   double reconnect_max_s = 5.0;
@@ -34,9 +36,11 @@ struct WorkerOptions {
 
 /// A worker (the ZeroMQ guide's worker role): a DEALER connected to the coordinator. It
 /// announces itself, takes jobs, runs them on `threads` compute threads and sends the
-/// results; the socket thread heartbeats on its own schedule however long a job runs, and
-/// when the coordinator falls silent it reconnects with exponential back-off and announces
-/// itself again. Results finished while disconnected are sent after reconnection.
+/// results; the socket thread heartbeats on its own schedule however long a job runs,
+/// listing the jobs it holds. libzmq reconnects the socket after a coordinator restart or a
+/// network failure and keeps what was queued meanwhile (results finished while the
+/// coordinator was away are delivered when it is back); when the coordinator falls silent
+/// the worker announces itself again until it answers.
 class Worker {
  public:
   Worker(WorkerOptions options, std::unique_ptr<JobEvaluator> evaluator);

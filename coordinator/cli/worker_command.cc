@@ -38,7 +38,7 @@ void register_worker_command(CLI::App& app, int& exit_code) {
                   "seconds between heartbeats")
       ->capture_default_str();
   cmd->add_option("--liveness", options->worker.liveness,
-                  "silent heartbeat intervals before reconnecting")
+                  "silent heartbeat intervals before announcing itself again")
       ->capture_default_str();
   cmd->add_option("--id", options->worker.worker_id, "identity on the wire (default w-HOST-PID)");
   cmd->add_option("--log-level", options->log_level, "trace, debug, info, warn, error, off")

@@ -102,7 +102,10 @@ TEST(Codec, ClientMessagesRoundTrip) {
   EXPECT_EQ(round_trip(SubmitReply{2, 10, 3, case_hash(kCase)}).from_store, 3);
   EXPECT_EQ(round_trip(CancelReply{2, 7}).cancelled, 7);
   EXPECT_EQ(round_trip(Ready{"w1", 2, "m1", "host", 42}).slots, 2);
-  EXPECT_EQ(round_trip(Heartbeat{"w1", {"j1", "j2"}}).running.size(), 2u);
+  const Heartbeat beat = round_trip(Heartbeat{"w1", {"j1", "j2"}, "j2"});
+  EXPECT_EQ(beat.running, (std::vector<std::string>{"j1", "j2"}));
+  EXPECT_EQ(beat.last_job, "j2");
+  EXPECT_EQ(round_trip(Heartbeat{"coordinator", {}, ""}).last_job, "");
   EXPECT_EQ(round_trip(Error{"invalid", "x"}).code, "invalid");
 }
 

@@ -44,7 +44,7 @@ TEST(Refusal, BadClientRequestsAreAnsweredWithErrorsAndServiceKeepsServing) {
   status["colour"] = "red";
   EXPECT_EQ(error_code_of(client->request_raw(status.dump())), "invalid");
   // A worker's message on the client socket is the wrong kind.
-  EXPECT_EQ(error_code_of(client->request_raw(proto::encode(proto::Heartbeat{"x", {}}))),
+  EXPECT_EQ(error_code_of(client->request_raw(proto::encode(proto::Heartbeat{"x", {}, ""}))),
             "unexpected");
   EXPECT_THROW(client->status(12345), coordinator::ServiceError);
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <zmq.hpp>
+
 #include <cstdio>
 #include <map>
 #include <set>
@@ -53,6 +55,21 @@ std::string coefficients_argument(const std::vector<double>& set) {
     text += (text.empty() ? "" : ",") + std::string(number);
   }
   return text;
+}
+
+/// Every stored result: row id -> outcome JSON text.
+std::map<std::int64_t, std::string> stored_outcomes(const std::filesystem::path& store) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2((store / "campaign.sqlite").c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* q = nullptr;
+  sqlite3_prepare_v2(db, "SELECT id, outcome FROM results", -1, &q, nullptr);
+  std::map<std::int64_t, std::string> rows;
+  while (sqlite3_step(q) == SQLITE_ROW) {
+    rows[sqlite3_column_int64(q, 0)] = reinterpret_cast<const char*>(sqlite3_column_text(q, 1));
+  }
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  return rows;
 }
 
 TEST(Service, TwoWorkersMatchSingleProcessSimulateBitForBit) {
@@ -202,6 +219,85 @@ TEST(Service, WorkerKilledMidJobEveryJobCompletesOnce) {
   EXPECT_NE(test_support::read_text(s.coordinator_log()).find("lost"), std::string::npos);
 }
 
+TEST(Service, JobAWorkerNoLongerHoldsIsQueuedAgainWhileItLives) {
+  ServiceUnderTest s("service_reconcile");
+  s.start_coordinator();
+  // A peer on the worker socket that takes two jobs and then reports holding only the
+  // second: the first was lost on the way (as when a connection drops a message).
+  zmq::context_t context;
+  zmq::socket_t peer(context, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.set(zmq::sockopt::rcvtimeo, 10000);
+  peer.set(zmq::sockopt::routing_id, std::string("zz-peer"));  // after real workers in ties
+  peer.connect(s.worker_endpoint());
+  peer.send(zmq::buffer(proto::encode(
+                proto::Ready{"zz-peer", 1, worker::SimulationEvaluator().model_version(), "h", 1})),
+            zmq::send_flags::none);
+  std::vector<std::string> received;
+  const auto take_jobs = [&] {
+    zmq::message_t m;
+    while (peer.recv(m, zmq::recv_flags::dontwait)) {
+      const proto::Message message = proto::decode(m.to_string_view());
+      if (const auto* job = std::get_if<proto::Job>(&message)) received.push_back(job->job_id);
+    }
+  };
+  // Heartbeats keep the peer alive (liveness 0.5 s) all along.
+  const auto beat = [&](std::vector<std::string> held, std::string last) {
+    peer.send(zmq::buffer(proto::encode(proto::Heartbeat{"zz-peer", std::move(held), last})),
+              zmq::send_flags::dontwait);
+  };
+  const auto honest = [&] {
+    take_jobs();
+    beat(received, received.empty() ? "" : received.back());
+  };
+  auto client = s.client();
+  ASSERT_TRUE(wait_until(
+      [&] {
+        honest();
+        return client->status(0).workers == 1;
+      },
+      30.0));
+  const auto submitted = client->submit(submission(route_case(), paper_sets(3)));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        honest();
+        return received.size() == 2;  // one slot and one prefetched
+      },
+      30.0));
+  s.start_worker();
+  ASSERT_TRUE(wait_until(
+      [&] {
+        honest();
+        return client->status(0).workers == 2;
+      },
+      30.0));
+  // While the peer lives and keeps reporting the second job, the real worker completes the
+  // other two: the first job was queued again, not waited for.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        take_jobs();
+        beat({received[1]}, received[1]);
+        return client->status(submitted.campaign).done == 2;
+      },
+      30.0));
+  EXPECT_EQ(received.size(), 2u) << "the re-queued job should have gone to the idle worker";
+  const auto done = client->results(submitted.campaign, 0).results;
+  ASSERT_EQ(done.size(), 2u);
+  for (const auto& r : done) {
+    EXPECT_NE(r.worker_id, "zz-peer");
+    EXPECT_EQ(r.outcome.status, sim::RunStatus::kOk);
+  }
+  EXPECT_NE(test_support::read_text(s.coordinator_log())
+                .find("job " + received[0].substr(1) +
+                      " was sent to worker zz-peer, which no "
+                      "longer holds it; re-queued"),
+            std::string::npos)
+      << test_support::read_text(s.coordinator_log());
+  // The peer goes away: its second job is run by the real worker too.
+  peer.close();
+  EXPECT_EQ(client->wait_for_results(submitted.campaign, 30.0).size(), 3u);
+}
+
 TEST(Service, JobThatKeepsLosingWorkersIsMarkedWorkerFailed) {
   ServiceUnderTest s("service_worker_failed");
   s.start_coordinator({"--max-losses", "2"});
@@ -220,13 +316,7 @@ TEST(Service, JobThatKeepsLosingWorkersIsMarkedWorkerFailed) {
   EXPECT_NE(results[0].outcome.message.find("lost 2 worker"), std::string::npos);
 }
 
-// DISABLED: under heavy CPU load (more runnable processes than cores) this stalls: after the
-// restart both workers are declared unreachable by the new coordinator a second after joining,
-// their jobs are re-queued, and the workers neither re-announce nor notice silence, so the
-// campaign never completes. Passes when the machine is not overloaded. Known open bug of
-// the broker/worker reconnection (see the service issue's notes); run it with
-// --gtest_also_run_disabled_tests when working on it.
-TEST(Service, DISABLED_CoordinatorKilledAndRestartedLosesNothingAndRerunsNothing) {
+TEST(Service, CoordinatorKilledAndRestartedLosesNothingAndRerunsNothing) {
   ServiceUnderTest s("service_restart");
   s.start_coordinator();
   s.start_worker();
@@ -235,18 +325,20 @@ TEST(Service, DISABLED_CoordinatorKilledAndRestartedLosesNothingAndRerunsNothing
   const nlohmann::json c = slow_case(0.15);
   const auto sets = paper_sets(16);
   std::int64_t campaign = 0;
-  std::map<std::int64_t, proto::CampaignResult> before;
   {
     auto client = s.client(30.0);
     campaign = client->submit(submission(c, sets)).campaign;
     ASSERT_TRUE(wait_until([&] { return client->status(campaign).done >= 4; }, 60.0));
     s.coordinator().kill_now();
   }
+  // What was committed before the kill (read while no coordinator runs).
+  const auto before = stored_outcomes(s.dir() / "store");
+  EXPECT_GE(before.size(), 4u);
   {
-    // What was committed before the kill (read while no coordinator runs).
     s.start_coordinator();
     auto client = s.client(30.0);
-    // The workers notice the silence, reconnect with back-off and announce themselves again.
+    // The workers' sockets reconnect by themselves; the workers announce themselves again with
+    // the jobs they hold, which the new coordinator adopts instead of running them twice.
     ASSERT_TRUE(s.wait_for_workers(2, 60.0));
     const auto results = client->wait_for_results(campaign, 120.0);
     ASSERT_EQ(results.size(), sets.size());
@@ -256,8 +348,14 @@ TEST(Service, DISABLED_CoordinatorKilledAndRestartedLosesNothingAndRerunsNothing
       EXPECT_EQ(r.outcome.status, sim::RunStatus::kOk);
     }
   }
-  // Every job was evaluated into the store exactly once.
-  EXPECT_EQ(count_result_rows(s.dir() / "store"), 16);
+  // Every job was evaluated into the store exactly once, and what was there before the
+  // kill is still there unchanged.
+  const auto after = stored_outcomes(s.dir() / "store");
+  EXPECT_EQ(after.size(), 16u);
+  for (const auto& [id, outcome] : before) {
+    ASSERT_TRUE(after.contains(id)) << "result " << id << " lost";
+    EXPECT_EQ(after.at(id), outcome);
+  }
   const std::string log = test_support::read_text(s.coordinator_log());
   // The restarted coordinator queued only what was not done (at most 12 of 16).
   const auto at = log.rfind(" job(s) queued");
