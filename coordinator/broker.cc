@@ -365,6 +365,33 @@ struct Broker::Impl {
                                         std::string(proto::type_name(m)) + "'"});
   }
 
+  /// Handles every message waiting on the worker socket.
+  void read_worker_messages() {
+    for (;;) {
+      auto frames = worker::receive_multipart(workers_socket);
+      if (frames.empty()) return;
+      const std::string id = frames[0].to_string();
+      if (frames.size() != 2) {
+        spdlog::warn("coordinator: message of {} frame(s) from worker {} refused", frames.size(),
+                     id);
+        send_to_worker(
+            id, proto::Error{std::string(proto::error_code::kInvalid), "a message is one frame"});
+        continue;
+      }
+      on_worker_message(id, frames[1].to_string_view());
+    }
+  }
+
+  /// Workers not heard from for longer than the liveness limit.
+  std::vector<std::string> silent_workers() const {
+    const auto now = Clock::now();
+    std::vector<std::string> silent;
+    for (const auto& [id, w] : workers) {
+      if (now - w.last_seen > liveness_limit()) silent.push_back(id);
+    }
+    return silent;
+  }
+
   // ---- client API -------------------------------------------------------------------
 
   proto::Message on_api_request(std::string_view text) {
@@ -546,21 +573,7 @@ void Broker::run(const std::atomic<bool>& stop) {
       continue;
     }
     if (zap && (items[2].revents & ZMQ_POLLIN)) b.on_zap(*zap);
-    if (items[0].revents & ZMQ_POLLIN) {
-      for (;;) {
-        auto frames = worker::receive_multipart(b.workers_socket);
-        if (frames.empty()) break;
-        const std::string id = frames[0].to_string();
-        if (frames.size() != 2) {
-          spdlog::warn("coordinator: message of {} frame(s) from worker {} refused", frames.size(),
-                       id);
-          b.send_to_worker(
-              id, proto::Error{std::string(proto::error_code::kInvalid), "a message is one frame"});
-          continue;
-        }
-        b.on_worker_message(id, frames[1].to_string_view());
-      }
-    }
+    if (items[0].revents & ZMQ_POLLIN) b.read_worker_messages();
     if (items[1].revents & ZMQ_POLLIN) {
       for (;;) {
         auto frames = worker::receive_multipart(b.api_socket);
@@ -568,12 +581,15 @@ void Broker::run(const std::atomic<bool>& stop) {
         b.on_api_frames(std::move(frames));
       }
     }
-    const auto now = Clock::now();
-    std::vector<std::string> silent;
-    for (const auto& [id, w] : b.workers) {
-      if (now - w.last_seen > b.liveness_limit()) silent.push_back(id);
+    auto silent = b.silent_workers();
+    if (!silent.empty()) {
+      // This process may itself have been held up (a slow store commit, a crowded machine):
+      // read what the workers sent meanwhile before judging any of them silent.
+      b.read_worker_messages();
+      silent = b.silent_workers();
     }
     for (const auto& id : silent) b.lose_worker(id, "no heartbeat");
+    const auto now = Clock::now();
     if (now >= dispatch_from) b.dispatch();
     if (now >= next_beat) {
       std::vector<std::string> unreachable;

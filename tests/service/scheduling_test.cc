@@ -176,16 +176,16 @@ TEST(Service, InvalidCoefficientsAreRefusedAtSubmission) {
 
 TEST(Service, LongJobIsNotADeadWorker) {
   ServiceUnderTest s("service_long_job");
-  // Liveness 0.1 s x 5 = 0.5 s; the job takes about 1.5 s on an idle core.
+  // Liveness 0.1 s x 10 = 1 s; the job takes about 2 s on an idle core.
   s.start_coordinator();
   s.start_worker();
   ASSERT_TRUE(s.wait_for_workers(1));
   auto client = s.client();
-  const auto submitted = client->submit(submission(slow_case(1.5), {paper_coefficients()}));
+  const auto submitted = client->submit(submission(slow_case(2.0), {paper_coefficients()}));
   const auto results = client->wait_for_results(submitted.campaign, 60.0);
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].outcome.status, sim::RunStatus::kOk);
-  EXPECT_GT(results[0].evaluate_s, 0.5) << "the job must outlast the liveness limit";
+  EXPECT_GT(results[0].evaluate_s, 1.0) << "the job must outlast the liveness limit";
   EXPECT_EQ(test_support::read_text(s.coordinator_log()).find("lost"), std::string::npos);
 }
 
@@ -241,7 +241,7 @@ TEST(Service, JobAWorkerNoLongerHoldsIsQueuedAgainWhileItLives) {
       if (const auto* job = std::get_if<proto::Job>(&message)) received.push_back(job->job_id);
     }
   };
-  // Heartbeats keep the peer alive (liveness 0.5 s) all along.
+  // Heartbeats keep the peer alive (liveness 1 s) all along.
   const auto beat = [&](std::vector<std::string> held, std::string last) {
     peer.send(zmq::buffer(proto::encode(proto::Heartbeat{"zz-peer", std::move(held), last})),
               zmq::send_flags::dontwait);

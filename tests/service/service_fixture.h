@@ -82,7 +82,7 @@ class ServiceUnderTest {
     std::vector<std::string> argv = {
         TCOPT_BINARY,    "coordinator", "--bind",     worker_endpoint_,
         "--api",         api_endpoint_, "--store",    (dir_ / "store").string(),
-        "--heartbeat-s", "0.1",         "--liveness", "5"};
+        "--heartbeat-s", "0.1",         "--liveness", "10"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     coordinator_ = std::make_unique<coordinator::ChildProcess>(argv, coordinator_log().string());
   }
@@ -90,7 +90,7 @@ class ServiceUnderTest {
   /// Starts one more worker; returns its index.
   int start_worker(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {TCOPT_BINARY,    "worker", "--connect",  worker_endpoint_,
-                                     "--heartbeat-s", "0.1",    "--liveness", "5"};
+                                     "--heartbeat-s", "0.1",    "--liveness", "10"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     const auto log = dir_ / ("worker" + std::to_string(workers_.size()) + ".log");
     workers_.push_back(std::make_unique<coordinator::ChildProcess>(argv, log.string()));
