@@ -30,8 +30,9 @@ inline nlohmann::json route_case(double length_m = 4.0) {
 }
 
 /// Rough single-core cost of one integrator step of route_case() when the step is bounded
-/// (about 0.12 ms per step on an idle core; several times more on a loaded machine).
-inline constexpr double kSecondsPerStep = 1.2e-4;
+/// (about 0.04 ms per step on an idle core, model of 2026-12-13; several times more on a
+/// loaded machine). A faster model needs a smaller value here.
+inline constexpr double kSecondsPerStep = 4e-5;
 
 /// route_case() with the integrator's step bounded so that one evaluation takes at least
 /// roughly `seconds`: the step count, and so the time, grows as 1 / max_step_s.
