@@ -1,5 +1,7 @@
 #include "coordinator/service_batch_evaluator.h"
 
+#include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #include "coordinator/progress_line.h"
@@ -48,6 +50,7 @@ const std::string& ServiceBatchEvaluator::api_endpoint() const { return impl_->e
 std::vector<Evaluation> ServiceBatchEvaluator::evaluate(
     const std::vector<std::vector<double>>& batch) {
   if (batch.empty()) return {};
+  if (impl_->options.to_job_case) return evaluate_as_cases(batch);
   proto::SubmitRequest request;
   request.case_content = impl_->case_content;
   if (impl_->options.to_job_coefficients) {
@@ -82,6 +85,34 @@ std::vector<Evaluation> ServiceBatchEvaluator::evaluate(
                                " completed without a result for set " + std::to_string(i) +
                                " (cancelled?)");
     }
+  }
+  return out;
+}
+
+std::vector<Evaluation> ServiceBatchEvaluator::evaluate_as_cases(
+    const std::vector<std::vector<double>>& batch) {
+  std::vector<std::int64_t> campaigns;
+  for (const auto& x : batch) {
+    proto::SubmitRequest request;
+    request.case_content = impl_->options.to_job_case(x);
+    request.coefficient_sets = {{}};
+    campaigns.push_back(impl_->client->submit(request).campaign);
+  }
+  // The batch as a whole has batch_timeout_s, as a one-campaign batch does.
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(impl_->options.batch_timeout_s);
+  std::vector<Evaluation> out;
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const double left_s = std::max(
+        0.01,
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count());
+    const auto results = impl_->client->wait_for_results(campaigns[i], left_s, 0.01, {});
+    if (results.size() != 1) {
+      throw std::runtime_error("campaign " + std::to_string(campaigns[i]) + " returned " +
+                               std::to_string(results.size()) + " results for one job");
+    }
+    out.push_back(to_evaluation(results.front()));
+    out.back().coefficients = batch[i];
   }
   return out;
 }

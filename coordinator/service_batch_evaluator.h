@@ -32,6 +32,12 @@ struct ServiceEvaluatorOptions {
   /// polynomial in the order of its terms (e.g. track::FreeCoefficients::full for a free
   /// vector). Empty: the vectors are sent as they are.
   std::function<std::vector<double>(const std::vector<double>&)> to_job_coefficients;
+  /// When set, each point of a batch becomes a campaign of its own for the case this
+  /// returns (the point's curves written into it) with one empty coefficient set (the
+  /// case's own curves): for points that one coefficient vector per job cannot express,
+  /// such as separate curves for the transitions of a compound route. The campaigns of a
+  /// batch are all submitted before any is awaited, so they run side by side.
+  std::function<nlohmann::json(const std::vector<double>&)> to_job_case;
 };
 
 /// The BatchEvaluator the optimisers use: each batch becomes one campaign on the coordinator
@@ -48,6 +54,8 @@ class ServiceBatchEvaluator : public BatchEvaluator {
   const std::string& api_endpoint() const;
 
  private:
+  std::vector<Evaluation> evaluate_as_cases(const std::vector<std::vector<double>>& batch);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

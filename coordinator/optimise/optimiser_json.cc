@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/util/csv_writer.h"
 #include "common/util/input_error.h"
 
 namespace tcopt::coordinator {
@@ -159,6 +160,34 @@ OptimisationSpec parse_optimisation_section(JsonReader& r) {
     const double tolerance = r.number("end_angle_as_clothoid");
     require_non_negative(r.field("end_angle_as_clothoid"), tolerance);
     spec.end_angle_tolerance = tolerance;
+  }
+  if (r.has("y_end_m")) {
+    JsonReader y = r.object("y_end_m");
+    OptimisationSpec::EndOffsetLimit limit;
+    limit.lower_m = y.number_or("lower", limit.lower_m);
+    limit.upper_m = y.number_or("upper", limit.upper_m);
+    limit.scale_m = y.number_or("scale", limit.scale_m);
+    y.finish();
+    if (std::isinf(limit.lower_m) && std::isinf(limit.upper_m)) {
+      throw InputError(r.field("y_end_m"), "needs \"lower\", \"upper\" or both (m)");
+    }
+    if (!(limit.lower_m <= limit.upper_m)) {
+      throw InputError(y.field("upper"), "must be >= lower (" + format_number(limit.lower_m) +
+                                             " m), got " + format_number(limit.upper_m));
+    }
+    require_positive(y.field("scale"), limit.scale_m);
+    spec.end_offset = limit;
+  }
+  if (r.has("coefficient_sharing")) {
+    const std::string sharing = r.string("coefficient_sharing");
+    if (sharing == "shared") {
+      spec.sharing = CoefficientSharing::kShared;
+    } else if (sharing == "separate") {
+      spec.sharing = CoefficientSharing::kSeparate;
+    } else {
+      throw InputError(r.field("coefficient_sharing"),
+                       "must be \"shared\" or \"separate\", got '" + sharing + "'");
+    }
   }
   r.finish();
   return spec;

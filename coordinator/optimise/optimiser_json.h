@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 
 #include "common/util/json_reader.h"
 #include "coordinator/optimise/objective.h"
+#include "coordinator/optimise/optimised_transitions.h"
 #include "coordinator/optimise/optimiser_settings.h"
 #include "coordinator/optimise/problem.h"
 
@@ -38,6 +40,8 @@ std::vector<ValueLimit> parse_value_limits(const nlohmann::json& value, const st
 ///   {"objective": "QF7",                 (or "objectives": [two of them] for nsga2)
 ///    "constraints": [{"value": "a_max_mps2", "upper": 1.0, "scale": 0.1}],
 ///    "end_angle_as_clothoid": 1e-3,      (optional: tolerance of that geometric constraint)
+///    "y_end_m": {"lower": 0.5, "upper": 0.8, "scale": 0.01},   (optional: bounds on y(L))
+///    "coefficient_sharing": "shared",    (or "separate": each transition its own A'_i)
 ///    "optimiser": {...}}
 struct OptimisationSpec {
   OptimiserSettings settings;
@@ -47,6 +51,15 @@ struct OptimisationSpec {
   std::vector<ValueLimit> value_limits;
   /// Tolerance of "end tangent angle equal to the clothoid's", when switched on (>= 0).
   std::optional<double> end_angle_tolerance;
+  /// Bounds on the plan offset y(L) of every optimised transition, m, when switched on.
+  struct EndOffsetLimit {
+    double lower_m = -std::numeric_limits<double>::infinity();  ///< -inf: none
+    double upper_m = std::numeric_limits<double>::infinity();   ///< +inf: none
+    double scale_m = 0.01;  ///< a violation is measured in units of this, m, > 0
+  };
+  std::optional<EndOffsetLimit> end_offset;
+  /// Whether the route's polynomial transitions share one coefficient vector.
+  CoefficientSharing sharing = CoefficientSharing::kShared;
 };
 
 /// Reads and validates the section (fields named by the reader's path); unknown keys are

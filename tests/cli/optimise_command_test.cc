@@ -111,6 +111,36 @@ TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
   }
   EXPECT_EQ(rows, evaluations);
   EXPECT_DOUBLE_EQ(lowest, f1);
+
+  // The initial and the optimum curves simulated as `tcopt simulate` writes them.
+  for (const auto& [sub, coefficients] :
+       {std::pair{"initial", initial}, std::pair{"optimum", best}}) {
+    EXPECT_GT(std::filesystem::file_size(dir / sub / "history.csv"), 0u) << sub;
+    const auto summary = nlohmann::json::parse(std::ifstream(dir / sub / "summary.json"));
+    EXPECT_EQ(summary["coefficients"].get<std::vector<double>>(), coefficients) << sub;
+    EXPECT_TRUE(summary["qf"].contains("QF7")) << sub;
+    EXPECT_EQ(optimum[sub]["simulation"], (dir / sub).string());
+  }
+
+  // shapes.csv: every tested curve along the transition, reaching k = 1/R, h = H at l = L.
+  std::ifstream shapes(dir / "shapes.csv");
+  ASSERT_TRUE(std::getline(shapes, line));
+  EXPECT_EQ(line, "evaluation,transition,l_m,y_m,k_1pm,h_m,ramp_slope");
+  int ends = 0;
+  double last_evaluation = 0.0;
+  while (std::getline(shapes, line)) {
+    const auto cells = split(line);
+    ASSERT_EQ(cells.size(), 7u) << line;
+    last_evaluation = std::stod(cells[0]);
+    if (std::stod(cells[2]) == 60.0) {
+      ++ends;
+      // Exact up to the rounding of the WSR normalisation (free.full).
+      EXPECT_NEAR(std::stod(cells[4]), 1.0 / 600.0, 1e-13 / 600.0) << line;
+      EXPECT_NEAR(std::stod(cells[5]), 0.16, 1e-13 * 0.16) << line;
+    }
+  }
+  EXPECT_EQ(ends, evaluations);
+  EXPECT_EQ(last_evaluation, evaluations);
 }
 
 TEST(OptimiseCommand, BadOptionsAndCasesExitTwo) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/util/input_error.h"
 
 namespace tcopt::coordinator {
@@ -149,6 +151,34 @@ TEST(OptimisationSectionJson, NamesTheNestedFieldOfEveryError) {
             "optimisation.end_angle_as_clothoid");
   EXPECT_EQ(field_rejected([] { section(R"({"objective": "QF7", "budget": 5})"); }),
             "optimisation.budget");
+  EXPECT_EQ(field_rejected([] { section(R"({"objective": "QF7", "y_end_m": {}})"); }),
+            "optimisation.y_end_m");
+  EXPECT_EQ(field_rejected([] {
+              section(R"({"objective": "QF7", "y_end_m": {"lower": 0.9, "upper": 0.8}})");
+            }),
+            "optimisation.y_end_m.upper");
+  EXPECT_EQ(field_rejected(
+                [] { section(R"({"objective": "QF7", "y_end_m": {"upper": 0.8, "scale": 0}})"); }),
+            "optimisation.y_end_m.scale");
+  EXPECT_EQ(field_rejected(
+                [] { section(R"({"objective": "QF7", "y_end_m": {"upper": 0.8, "max": 1}})"); }),
+            "optimisation.y_end_m.max");
+  EXPECT_EQ(
+      field_rejected([] { section(R"({"objective": "QF7", "coefficient_sharing": "mirrored"})"); }),
+      "optimisation.coefficient_sharing");
+}
+
+TEST(OptimisationSectionJson, GeometricBoundAndSharing) {
+  const OptimisationSpec plain = section(R"({"objective": "QF7"})");
+  EXPECT_FALSE(plain.end_offset.has_value());
+  EXPECT_EQ(plain.sharing, CoefficientSharing::kShared);
+  const OptimisationSpec spec = section(
+      R"({"objective": "QF7", "y_end_m": {"upper": 0.8}, "coefficient_sharing": "separate"})");
+  ASSERT_TRUE(spec.end_offset.has_value());
+  EXPECT_TRUE(std::isinf(spec.end_offset->lower_m));
+  EXPECT_EQ(spec.end_offset->upper_m, 0.8);
+  EXPECT_EQ(spec.end_offset->scale_m, 0.01);
+  EXPECT_EQ(spec.sharing, CoefficientSharing::kSeparate);
 }
 
 }  // namespace

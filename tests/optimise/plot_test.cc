@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "common/case/case.h"
+#include "coordinator/optimise/optimised_transitions.h"
 #include "coordinator/optimise/optimum_report.h"
+#include "coordinator/optimise/shape_table.h"
 #include "tests/optimise/optimiser_test_support.h"
 #include "tests/support/run_command.h"
 
@@ -74,6 +77,62 @@ TEST(OptimisePlots, HistoryAndParetoFrontAreDrawn) {
                       (dir / "optimum.json").string(), "--out", (dir / "front.png").string()}),
             0);
   EXPECT_TRUE(is_png(dir / "front.png"));
+}
+
+TEST(OptimisePlots, SearchAndShapeFiguresAreDrawnFromShapesCsv) {
+  const auto dir = test_support::fresh_dir("optimise_shape_plots");
+  // A seed-route-like case and a short Powell search on a target curve's distance.
+  const nlohmann::json shape = {{"family", "polynomial"},
+                                {"order", 9},
+                                {"terms", {9, 8, 7, 6}},
+                                {"coefficients", {-5.0 / 18.0, 1.25, -2.0, 7.0 / 6.0}},
+                                {"tangent_at_end", true},
+                                {"selected_term", 8},
+                                {"lower_bounds", {-1, -3, -4, -1}},
+                                {"upper_bounds", {1, 3, 1, 3}}};
+  const nlohmann::json c = {
+      {"speed_mps", 45.0},
+      {"route",
+       {{"sections",
+         {{{"straight", {{"length_m", 20.0}}}},
+          {{"transition", {{"length_m", 60.0}, {"shape", shape}}}},
+          {{"circle", {{"length_m", 30.0}, {"radius_m", 600.0}, {"cant_m", 0.16}}}}}}}}};
+  const track::RouteSpec route = cases::parse_case(c).route;
+  const OptimisedTransitions t(route, CoefficientSharing::kShared);
+  OptimisationProblem p = t.problem({single_value_objective("QF7")});
+  const std::vector<double> target = t.full({-0.05, -1.2});
+  AnalyticBatchEvaluator evaluator([&](const std::vector<double>& x) {
+    const std::vector<double> a = t.full(x);
+    double d = 0.0;
+    for (std::size_t j = 0; j < a.size(); ++j) d += (a[j] - target[j]) * (a[j] - target[j]);
+    return std::map<std::string, double>{{"QF7", d}};
+  });
+  EvaluationLog log;
+  OptimiserSettings s;
+  s.max_evaluations = 30;
+  const OptimisationResult r = optimise(p, s, evaluator, log);
+  std::vector<std::vector<double>> tested;
+  for (const auto& e : log.entries()) tested.push_back(e.coefficients);
+  const auto shapes = dir / "shapes.csv";
+  write_shapes_csv(shapes.string(), route, t, tested, 0.5);
+  write_optimum_json((dir / "optimum.json").string(), p, s, r, 0.1);
+
+  EXPECT_EQ(run_plot({"optimise-search", shapes.string(), "--out", (dir / "search.png").string()}),
+            0);
+  EXPECT_TRUE(is_png(dir / "search.png"));
+  EXPECT_GT(std::filesystem::file_size(dir / "search.png"), 10000u);
+  EXPECT_EQ(run_plot({"optimise-shapes", shapes.string(), (dir / "optimum.json").string(), "--out",
+                      (dir / "shapes.png").string()}),
+            0);
+  EXPECT_TRUE(is_png(dir / "shapes.png"));
+  EXPECT_GT(std::filesystem::file_size(dir / "shapes.png"), 10000u);
+  // A shapes.csv without the optimum's evaluation is refused, not drawn wrong.
+  write_shapes_csv((dir / "first_only.csv").string(), route, t, {tested.front()}, 0.5);
+  if (r.best.evaluation != 1) {
+    EXPECT_NE(run_plot({"optimise-shapes", (dir / "first_only.csv").string(),
+                        (dir / "optimum.json").string(), "--out", (dir / "bad.png").string()}),
+              0);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""Wall time and evaluations of the seed route's 9th-order QF7 optimisation (seed Sec. 4,
+cases/paper-route.json) with 1 and 2 local workers, for Powell and for the population method
+(pso), and the population method's parallel efficiency E = T_1 / (2 T_2).
+
+Each configuration is a real `tcopt optimise` run through the embedded service with a fresh
+store (no reuse), repeated --repeats times; the median wall time is reported. The budget is
+--evaluations simulations for Powell (the seed's i_lim is 100) and a population of
+--population for --generations generations (+1 initial) for pso.
+
+    /usr/bin/python3 bench/seed_route_optimisation.py [--tcopt build/bin/tcopt]
+        [--evaluations 100] [--population 8] [--generations 3] [--repeats 1]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run(tcopt, case, workers, out):
+    started = time.monotonic()
+    subprocess.run([tcopt, "optimise", case, "--workers", str(workers), "--no-plot",
+                    "--no-record", "--out", out], check=True, stdout=subprocess.DEVNULL)
+    wall = time.monotonic() - started
+    with open(os.path.join(out, "optimum.json")) as f:
+        optimum = json.load(f)
+    return wall, optimum
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--tcopt", default=os.path.join(ROOT, "build", "bin", "tcopt"))
+    p.add_argument("--case", default=os.path.join(ROOT, "cases", "paper-route.json"))
+    p.add_argument("--evaluations", type=int, default=100, help="Powell's i_lim")
+    p.add_argument("--population", type=int, default=8)
+    p.add_argument("--generations", type=int, default=3)
+    p.add_argument("--repeats", type=int, default=1)
+    p.add_argument("--methods", default="powell,pso")
+    args = p.parse_args(argv)
+
+    with open(args.case) as f:
+        base = json.load(f)
+    results = {}
+    with tempfile.TemporaryDirectory(prefix="tcopt_bench_") as tmp:
+        for method in args.methods.split(","):
+            case = dict(base)
+            optimiser = {"algorithm": method}
+            if method == "powell":
+                optimiser["max_evaluations"] = args.evaluations
+            else:
+                optimiser.update(population_size=args.population, generations=args.generations,
+                                 max_evaluations=args.population * (args.generations + 1))
+            case["optimisation"] = {"objective": "QF7", "optimiser": optimiser}
+            case_path = os.path.join(tmp, f"{method}.json")
+            with open(case_path, "w") as f:
+                json.dump(case, f)
+            for workers in (1, 2):
+                walls = []
+                for r in range(args.repeats):
+                    out = os.path.join(tmp, f"{method}-{workers}-{r}")
+                    wall, optimum = run(args.tcopt, case_path, workers, out)
+                    walls.append(wall)
+                    print(f"  {method} {workers} worker(s) run {r + 1}: {wall:.1f} s, "
+                          f"{optimum['evaluations']} evaluations, QF7 "
+                          f"{optimum['initial']['objectives'][0]:.6g} -> "
+                          f"{optimum['optimum']['objectives'][0]:.6g} "
+                          f"({optimum['termination']})", flush=True)
+                results[(method, workers)] = (statistics.median(walls), optimum)
+
+    print("\nmethod  workers  evaluations  wall_s  s_per_evaluation  QF7_initial  QF7_best  "
+          "improvement_pct")
+    for (method, workers), (wall, o) in results.items():
+        n = o["evaluations"]
+        imp = o["improvement_percent"]
+        print(f"{method:7s} {workers:7d}  {n:11d}  {wall:6.1f}  {wall / n:16.2f}  "
+              f"{o['initial']['objectives'][0]:11.6g}  {o['optimum']['objectives'][0]:8.6g}  "
+              f"{imp if imp is None else round(imp, 2)}")
+    for method in args.methods.split(","):
+        if (method, 1) in results and (method, 2) in results:
+            t1, t2 = results[(method, 1)][0], results[(method, 2)][0]
+            print(f"{method}: speed-up T1/T2 = {t1 / t2:.2f}, parallel efficiency "
+                  f"T1/(2 T2) = {t1 / (2 * t2):.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,135 @@
+// tcopt campaign CAMPAIGN.json --out DIR: many optimisations (cases x shapes x objectives x
+// speeds) through one evaluation service, one subdirectory each and a summary table.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "common/util/csv_writer.h"
+#include "common/util/input_error.h"
+#include "coordinator/cli/campaign_file.h"
+#include "coordinator/cli/commands.h"
+#include "coordinator/cli/optimisation_run.h"
+#include "coordinator/cli/service_options.h"
+#include "coordinator/cli/service_process.h"
+
+namespace tcopt::cli {
+namespace {
+
+struct CampaignOptions {
+  std::string campaign_file;
+  std::string out;         // output directory
+  ServiceOptions service;  // embedded service (store default DIR/store) or --to
+  bool plot = true;        // draw each optimisation's figures
+  bool record = true;      // simulate each optimisation's initial and optimum curves
+  std::string log_level = "warn";
+};
+
+/// One line of summary.csv.
+struct SummaryRow {
+  const CampaignItem* item = nullptr;
+  std::string status;  // the termination, or "error: ..." when the optimisation failed
+  OptimisationSummary summary;
+};
+
+void write_summary(const std::filesystem::path& path, const std::vector<SummaryRow>& rows) {
+  CsvWriter csv(path.string(),
+                {"case", "shape", "order", "objective", "speed_mps", "initial", "optimum",
+                 "improvement_pct", "evaluations", "status", "wall_time_s", "directory"});
+  for (const SummaryRow& r : rows) {
+    const CampaignItem& i = *r.item;
+    const bool ran = r.status.rfind("error", 0) != 0;
+    const auto number = [&](double v, bool usable) {
+      return ran && usable ? format_number(v) : std::string();
+    };
+    const nlohmann::json& improvement = r.summary.report.contains("improvement_percent")
+                                            ? r.summary.report["improvement_percent"]
+                                            : nlohmann::json();
+    csv.text_row({i.case_name, i.shape_name, std::to_string(i.order), i.objective,
+                  format_number(i.speed_mps),
+                  number(r.summary.initial_objective, r.summary.initial_usable),
+                  number(r.summary.best_objective, r.summary.best_usable),
+                  improvement.is_number() ? format_number(improvement.get<double>()) : "",
+                  ran ? std::to_string(r.summary.evaluations) : "", r.status,
+                  ran ? format_number(r.summary.wall_time_s) : "", i.label});
+  }
+}
+
+int run_campaign(const CampaignOptions& o) {
+  setup_logging(o.log_level);
+  if (o.out.empty()) throw InputError("--out", "must name the output directory");
+  std::string name;
+  const std::vector<CampaignItem> items = read_campaign(o.campaign_file, &name);
+  // Every optimisation is checked before the first simulation runs.
+  std::vector<PreparedOptimisation> prepared;
+  for (const CampaignItem& item : items) {
+    try {
+      prepared.push_back(
+          prepare_optimisation(item.case_content, item.case_name, item.case_file.parent_path()));
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      throw InputError(item.case_file.string() + " [" + item.label + "] " + e.field(),
+                       what.substr(std::min(what.size(), e.field().size() + 2)));
+    }
+  }
+
+  const std::filesystem::path out(o.out);
+  std::filesystem::create_directories(out);
+  ServiceOptions service = o.service;
+  // The embedded service keeps its store with the results, so a rerun resumes.
+  if (!service.remote() && service.store.empty()) service.store = (out / "store").string();
+  const ServiceSession session = start_service(service, o.log_level);
+  std::cout << "campaign " << name << ": " << items.size() << " optimisation(s) through "
+            << session.endpoint << '\n';
+
+  std::vector<SummaryRow> rows;
+  int failed = 0;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    std::cout << "[" << k + 1 << "/" << items.size() << "] " << items[k].label << '\n';
+    SummaryRow row{&items[k], "", {}};
+    OptimisationRunOptions run;
+    run.out_dir = out / items[k].label;
+    run.batch_timeout_s = service.timeout_s;
+    run.plot = o.plot;
+    run.record = o.record;
+    try {
+      row.summary = run_optimisation(prepared[k], session, run, std::cout);
+      row.status = row.summary.termination;
+    } catch (const std::exception& e) {
+      // One failed optimisation (a timeout, a lost service) is reported; the others run.
+      row.status = std::string("error: ") + e.what();
+      std::cout << "  " << row.status << '\n';
+      ++failed;
+    }
+    rows.push_back(std::move(row));
+    write_summary(out / "summary.csv", rows);  // after each, so a partial campaign shows
+  }
+  std::cout << "campaign " << name << ": " << items.size() - static_cast<std::size_t>(failed)
+            << " of " << items.size() << " optimisation(s) done; wrote "
+            << (out / "summary.csv").string() << '\n';
+  return failed == 0 ? 0 : 3;
+}
+
+}  // namespace
+
+void register_campaign_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<CampaignOptions>();
+  auto* cmd = app.add_subcommand(
+      "campaign",
+      "Run the optimisations of a campaign file (cases x shapes x objectives x speeds) "
+      "through one service: DIR/<optimisation>/ as `tcopt optimise` writes it and "
+      "DIR/summary.csv. The embedded service's store defaults to DIR/store, so a rerun "
+      "answers finished simulations from it. Exit code 3 when an optimisation failed");
+  cmd->add_option("campaign", o->campaign_file, "campaign file (JSON, docs/optimiser.md)")
+      ->required();
+  cmd->add_option("--out", o->out, "output directory")->required();
+  add_service_options(cmd, o->service, "seconds one batch of evaluations may take");
+  cmd->add_flag("!--no-plot", o->plot, "do not draw the figures");
+  cmd->add_flag("!--no-record", o->record,
+                "do not simulate each optimisation's initial and optimum curves");
+  cmd->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, off")
+      ->capture_default_str();
+  cmd->callback([o, &exit_code] { exit_code = run_campaign(*o); });
+}
+
+}  // namespace tcopt::cli

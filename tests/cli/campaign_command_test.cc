@@ -1,0 +1,151 @@
+// tcopt campaign on a tiny campaign (one short case, two speeds, a few evaluations each)
+// through one embedded service; a rerun on the same store answers every simulation from it;
+// a bad campaign file is refused naming the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.h"
+
+namespace tcopt {
+namespace {
+
+using test_support::fresh_dir;
+using test_support::run_tcopt;
+using test_support::source_path;
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
+  return out;
+}
+
+/// A CSV file as rows of name -> cell.
+std::vector<std::map<std::string, std::string>> read_rows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::map<std::string, std::string>> rows;
+  if (!std::getline(in, line)) return rows;
+  const auto header = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::filesystem::path write_campaign(const std::filesystem::path& dir, const nlohmann::json& c) {
+  const auto path = dir / "campaign.json";
+  std::ofstream(path) << c.dump(2);
+  return path;
+}
+
+TEST(CampaignCommand, TinyCampaignRunsAndResumesFromTheStore) {
+  const auto dir = fresh_dir("campaign_tiny");
+  const std::string case_file = source_path("tests/data/short-route-optimise.json");
+  const std::string objective =
+      nlohmann::json::parse(std::ifstream(case_file))["optimisation"]["objective"];
+  const auto campaign =
+      write_campaign(dir, {{"name", "tiny"},
+                           {"cases", {case_file}},
+                           {"objectives", {objective}},
+                           {"speeds_mps", {40.0, 45.0}},
+                           {"optimiser", {{"algorithm", "powell"}, {"max_evaluations", 5}}}});
+  const auto out = dir / "out";
+  const std::string args =
+      "campaign " + campaign.string() + " --no-plot --no-record --out " + out.string();
+  const auto first = run_tcopt(args);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+
+  const auto rows = read_rows(out / "summary.csv");
+  ASSERT_EQ(rows.size(), 2u) << first.output;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& r = rows[k];
+    EXPECT_EQ(r.at("case"), "short-route-optimise");
+    EXPECT_EQ(r.at("order"), "9");
+    EXPECT_EQ(r.at("objective"), objective);
+    EXPECT_EQ(std::stod(r.at("speed_mps")), k == 0 ? 40.0 : 45.0);
+    const int evaluations = std::stoi(r.at("evaluations"));
+    EXPECT_GE(evaluations, 2);
+    EXPECT_LE(evaluations, 5);
+    const double f0 = std::stod(r.at("initial")), f1 = std::stod(r.at("optimum"));
+    EXPECT_LE(f1, f0);
+    EXPECT_NEAR(std::stod(r.at("improvement_pct")), 100.0 * (f0 - f1) / f0, 1e-9);
+    EXPECT_TRUE(r.at("status") == "converged" || r.at("status") == "evaluation_limit")
+        << r.at("status");
+    // Each optimisation's folder holds what `tcopt optimise` writes, for its own speed.
+    const auto sub = out / r.at("directory");
+    const auto optimum = nlohmann::json::parse(std::ifstream(sub / "optimum.json"));
+    EXPECT_EQ(optimum["evaluations"].get<int>(), evaluations);
+    EXPECT_DOUBLE_EQ(optimum["optimum"]["objectives"][0].get<double>(), f1);
+    EXPECT_EQ(read_rows(sub / "steps.csv").size(), static_cast<std::size_t>(evaluations));
+    EXPECT_GT(std::filesystem::file_size(sub / "shapes.csv"), 0u);
+  }
+  // The speed changes the run: the two optimisations start from different values.
+  EXPECT_NE(rows[0].at("initial"), rows[1].at("initial"));
+  EXPECT_TRUE(std::filesystem::exists(out / "store"));
+
+  // A rerun on the same output folder (and so the same store) simulates nothing again and
+  // reaches the same results.
+  const auto second = run_tcopt(args);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  const auto again = read_rows(out / "summary.csv");
+  ASSERT_EQ(again.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    for (const char* column : {"initial", "optimum", "evaluations", "status"}) {
+      EXPECT_EQ(again[k].at(column), rows[k].at(column)) << column;
+    }
+    for (const auto& step : read_rows(out / again[k].at("directory") / "steps.csv")) {
+      EXPECT_EQ(step.at("from_store"), "1") << again[k].at("directory");
+    }
+  }
+}
+
+TEST(CampaignCommand, BadCampaignFilesExitTwoNamingTheField) {
+  const auto dir = fresh_dir("campaign_bad");
+  const std::string case_file = source_path("tests/data/short-route-optimise.json");
+  const std::string out = " --no-plot --out " + (dir / "out").string();
+  const auto refused = [&](const nlohmann::json& c, const std::string& field) {
+    const auto run = run_tcopt("campaign " + write_campaign(dir, c).string() + out);
+    EXPECT_EQ(run.exit_code, 2) << c.dump() << "\n" << run.output;
+    EXPECT_NE(run.output.find(field), std::string::npos) << field << "\n" << run.output;
+  };
+  refused({{"cases", {case_file}}, {"speed_mps", {45.0}}}, "campaign.speed_mps");
+  refused({{"name", "no cases"}}, "campaign.cases");
+  refused({{"cases", nlohmann::json::array()}}, "campaign.cases");
+  refused({{"cases", {case_file}}, {"speeds_mps", {45.0, -1.0}}}, "campaign.speeds_mps[1]");
+  refused({{"cases", {case_file}}, {"objectives", {42}}}, "campaign.objectives[0]");
+  refused({{"cases", {case_file}}, {"optimiser", {{"algorithm", "newton"}}}},
+          "campaign.optimiser.algorithm");
+  refused(
+      {{"cases", {case_file}}, {"shapes", {{{"name", "x"}, {"shape", {{"family", "clothoid"}}}}}}},
+      "campaign.shapes[0].shape");
+  refused({{"cases", {(dir / "missing.json").string()}}}, "missing.json");
+  refused({{"cases", {case_file, case_file}}}, "campaign.cases");
+  // A shape the optimisation cannot take is refused before anything runs, naming the case field.
+  refused({{"cases", {case_file}},
+           {"shapes",
+            {{{"name", "unbounded"},
+              {"shape",
+               {{"family", "polynomial"},
+                {"order", 9},
+                {"terms", {9, 8, 7, 6}},
+                {"coefficients", {-0.27777777777777779, 1.25, -2.0, 1.1666666666666667}},
+                {"tangent_at_end", true},
+                {"selected_term", 8}}}}}}},
+          "route.sections[1].transition.shape.lower_bounds");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "summary.csv"));
+}
+
+}  // namespace
+}  // namespace tcopt
