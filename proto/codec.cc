@@ -168,8 +168,10 @@ bool read_bool(JsonReader& r, std::string_view key) {
 
 std::vector<double> read_coefficients(const json& v, const std::string& field) {
   if (!v.is_array()) throw InputError(field, std::string("must be an array, got ") + v.type_name());
-  if (v.empty() || v.size() > kMaxCoefficients) {
-    throw InputError(field, "must hold 1.." + std::to_string(kMaxCoefficients) +
+  // An empty set is the case's own curves (sim::evaluate's convention): how a point whose
+  // curves differ per transition travels, written into the case itself.
+  if (v.size() > kMaxCoefficients) {
+    throw InputError(field, "must hold 0.." + std::to_string(kMaxCoefficients) +
                                 " coefficients, got " + std::to_string(v.size()));
   }
   std::vector<double> out;

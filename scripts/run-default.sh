@@ -1,15 +1,13 @@
 #!/usr/bin/env bash
 # Set-up command (1): installs the dependencies, builds, and runs the main job on its
 # embedded default: the seed paper's route (cases/paper-route.json) into out/paper-route/:
-# its geometry and criteria, and one simulation of its initial curve.
+# its geometry and criteria, then the optimisation of its transition curve (Powell on QF7,
+# i_lim = 100, two local workers) with the simulations of the initial and optimum curves.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 build/bin/tcopt curve cases/paper-route.json --out out/paper-route
-# One simulation of the seed's initial curve (about 10-25 s). The full optimisation,
-# `build/bin/tcopt optimise cases/paper-route.json --out out/paper-route` (Powell, i_lim = 100
-# sequential simulations) needs the simulation as the service's job evaluator, which it is
-# not yet (README).
-build/bin/tcopt simulate cases/paper-route.json --out out/paper-route
+# About 5 minutes on two cores (README): every evaluation is one simulation of the route.
+build/bin/tcopt optimise cases/paper-route.json --out out/paper-route
 echo "results in out/paper-route/"

@@ -60,7 +60,7 @@ TEST(CampaignCommand, TinyCampaignRunsAndResumesFromTheStore) {
                            {"cases", {case_file}},
                            {"objectives", {objective}},
                            {"speeds_mps", {40.0, 45.0}},
-                           {"optimiser", {{"algorithm", "powell"}, {"max_evaluations", 5}}}});
+                           {"optimiser", {{"algorithm", "powell"}, {"max_evaluations", 3}}}});
   const auto out = dir / "out";
   const std::string args =
       "campaign " + campaign.string() + " --no-plot --no-record --out " + out.string();
@@ -77,7 +77,7 @@ TEST(CampaignCommand, TinyCampaignRunsAndResumesFromTheStore) {
     EXPECT_EQ(std::stod(r.at("speed_mps")), k == 0 ? 40.0 : 45.0);
     const int evaluations = std::stoi(r.at("evaluations"));
     EXPECT_GE(evaluations, 2);
-    EXPECT_LE(evaluations, 5);
+    EXPECT_LE(evaluations, 3);
     const double f0 = std::stod(r.at("initial")), f1 = std::stod(r.at("optimum"));
     EXPECT_LE(f1, f0);
     EXPECT_NEAR(std::stod(r.at("improvement_pct")), 100.0 * (f0 - f1) / f0, 1e-9);

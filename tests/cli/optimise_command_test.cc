@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -118,7 +119,9 @@ TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
     EXPECT_GT(std::filesystem::file_size(dir / sub / "history.csv"), 0u) << sub;
     const auto summary = nlohmann::json::parse(std::ifstream(dir / sub / "summary.json"));
     EXPECT_EQ(summary["coefficients"].get<std::vector<double>>(), coefficients) << sub;
-    EXPECT_TRUE(summary["qf"].contains("QF7")) << sub;
+    // The same simulation as the service's: the objective QF7 bit for bit.
+    EXPECT_EQ(summary["qf"]["QF7"].get<double>(), optimum[sub]["values"]["QF7"].get<double>())
+        << sub;
     EXPECT_EQ(optimum[sub]["simulation"], (dir / sub).string());
   }
 
@@ -141,6 +144,50 @@ TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
   }
   EXPECT_EQ(ends, evaluations);
   EXPECT_EQ(last_evaluation, evaluations);
+}
+
+TEST(OptimiseCommand, CompoundRouteBothTransitionsWithSeparateCoefficients) {
+  const std::string case_file = source_path("tests/data/compound-route-optimise.json");
+  const auto dir = fresh_dir("optimise_compound");
+  const auto run =
+      run_tcopt("optimise " + case_file + " --workers 2 --no-plot --out " + dir.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto optimum = nlohmann::json::parse(std::ifstream(dir / "optimum.json"));
+  EXPECT_EQ(optimum["coefficient_sharing"], "separate");
+  EXPECT_EQ(optimum["transitions"], nlohmann::json({"route.sections[1].transition.shape",
+                                                    "route.sections[3].transition.shape"}));
+  EXPECT_EQ(optimum["free_coefficient_names"],
+            nlohmann::json({"T1.A9", "T1.A7", "T2.A9", "T2.A7"}));
+  ASSERT_EQ(optimum["coefficient_names"].size(), 8u);
+  EXPECT_EQ(optimum["coefficient_names"][4], "T2.A9");
+  EXPECT_TRUE(optimum["initial"]["usable"].get<bool>()) << optimum.dump(2);
+  EXPECT_LE(optimum["evaluations"].get<int>(), 3);
+  // Powell's first steps move one transition's curve only: the two curves differ.
+  bool curves_differ = false;
+  std::ifstream steps(dir / "steps.csv");
+  std::string line;
+  std::getline(steps, line);
+  const auto header = split(line);
+  const std::size_t t1 = column(header, "T1.A9"), t2 = column(header, "T2.A9");
+  while (std::getline(steps, line)) {
+    const auto cells = split(line);
+    curves_differ = curves_differ || cells[t1] != cells[t2];
+  }
+  EXPECT_TRUE(curves_differ);
+  // Each point went to the service as a case holding both curves: the local simulations of
+  // the initial and the optimum curves give the service's QF7 bit for bit.
+  for (const char* sub : {"initial", "optimum"}) {
+    const auto summary = nlohmann::json::parse(std::ifstream(dir / sub / "summary.json"));
+    EXPECT_EQ(summary["status"], "ok") << sub;
+    EXPECT_EQ(summary["qf"]["QF7"].get<double>(), optimum[sub]["values"]["QF7"].get<double>())
+        << sub;
+  }
+  // shapes.csv holds both transitions of every evaluation.
+  std::ifstream shapes(dir / "shapes.csv");
+  std::getline(shapes, line);
+  std::set<std::string> transitions;
+  while (std::getline(shapes, line)) transitions.insert(split(line)[1]);
+  EXPECT_EQ(transitions, (std::set<std::string>{"1", "2"}));
 }
 
 TEST(OptimiseCommand, BadOptionsAndCasesExitTwo) {

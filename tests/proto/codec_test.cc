@@ -141,8 +141,10 @@ TEST(Codec, RejectsBadFieldValuesNamingTheField) {
   json j = valid_job();
   j["coefficients"] = {1.0, "2"};
   EXPECT_NE(error_text_of(j).find("coefficients[1]"), std::string::npos);
-  j["coefficients"] = json::array();
-  EXPECT_NE(error_text_of(j).find("coefficients"), std::string::npos);
+  j["coefficients"] = std::vector<double>(65, 1.0);
+  EXPECT_NE(error_text_of(j).find("must hold 0..64 coefficients, got 65"), std::string::npos);
+  j["coefficients"] = json::array();  // the case's own curves
+  EXPECT_EQ(error_text_of(j), "accepted");
   j = valid_job();
   j["job_id"] = "has space";
   EXPECT_NE(error_text_of(j).find("job_id"), std::string::npos);
