@@ -1,7 +1,8 @@
 # Optimisers, scheduler/broker, campaign store, client API (library) and the tcopt CLI.
 # optimise/: the optimisation engine (moving penalty + NLopt, pagmo population methods).
+# report/: tcopt report, the seed study reproduced (docs/results.md).
 file(GLOB TCOPT_COORDINATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/optimise/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/optimise/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cc)
 add_library(tcopt_coordinator STATIC ${TCOPT_COORDINATOR_SOURCES})
 target_include_directories(tcopt_coordinator PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tcopt_coordinator PUBLIC tcopt_common tcopt_proto tcopt_worker

@@ -23,6 +23,7 @@ tcopt_test_folder(service tcopt_coordinator tcopt_worker tcopt_proto tcopt_commo
 tcopt_test_folder(case tcopt_common)
 tcopt_test_folder(cli tcopt_common)
 tcopt_test_folder(optimise tcopt_coordinator tcopt_common)
+tcopt_test_folder(report tcopt_coordinator tcopt_common)
 
 # Deployment files (Kubernetes, container, systemd) checked against the built tcopt.
 add_test(NAME deploy_files

@@ -23,6 +23,7 @@ void register_sweep_command(CLI::App& app, int& exit_code);
 /// `tcopt optimise CASE.json --out DIR`: optimise the case's polynomial transition.
 void register_optimise_command(CLI::App& app, int& exit_code);
 void register_campaign_command(CLI::App& app, int& exit_code);
+void register_report_command(CLI::App& app, int& exit_code);
 
 /// `tcopt simulate CASE.json [--coefficients A_n,...] [--out DIR]`: one vehicle-track run.
 void register_simulate_command(CLI::App& app, int& exit_code);

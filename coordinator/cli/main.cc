@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   tcopt::cli::register_sweep_command(app, exit_code);
   tcopt::cli::register_optimise_command(app, exit_code);
   tcopt::cli::register_campaign_command(app, exit_code);
+  tcopt::cli::register_report_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

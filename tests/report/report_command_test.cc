@@ -1,0 +1,107 @@
+// tcopt report end to end on a short route with a small budget: the report, its figures and
+// data exist and agree with each other; a failed case leaves an existing report untouched.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/util/json_reader.h"
+#include "tests/support/run_command.h"
+
+namespace tcopt {
+namespace {
+
+namespace fs = std::filesystem;
+using test_support::fresh_dir;
+using test_support::run_tcopt;
+using test_support::source_path;
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool is_png(const fs::path& p) {
+  return fs::exists(p) && fs::file_size(p) > 1000 && read_all(p).substr(1, 3) == "PNG";
+}
+
+std::string percent_text(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%+.1f %%", v);
+  return buffer;
+}
+
+TEST(ReportCommand, SmokeRunWritesConsistentTablesFiguresAndData) {
+  const fs::path out = fresh_dir("report_smoke");
+  const auto run = run_tcopt("report --out " + out.string() + " --plan " +
+                             source_path("tests/data/report-smoke/plan.json") + " --template " +
+                             source_path("docs/results.template.md") + " --budget 5 --workers 2");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  const nlohmann::json optimum =
+      read_json_file((out / "results-data/smoke-qf2/optimum.json").string());
+  const double f0 = optimum["initial"]["objectives"][0].get<double>();
+  const double f1 = optimum["optimum"]["objectives"][0].get<double>();
+  EXPECT_LE(f1, f0);
+  EXPECT_LE(optimum["evaluations"].get<int>(), 5);
+  EXPECT_TRUE(optimum["initial"]["usable"].get<bool>());
+  // QF2 of the initial curve is a mean of squared creepages: positive and small.
+  EXPECT_GT(f0, 0.0);
+  EXPECT_LT(f0, 1.0);
+
+  const std::string md = read_all(out / "results.md");
+  EXPECT_EQ(md.find("{{"), std::string::npos);
+  EXPECT_NE(md.find("`smoke-qf2`"), std::string::npos);
+  EXPECT_NE(md.find(percent_text(100.0 * (f0 - f1) / f0)), std::string::npos)
+      << "improvement " << percent_text(100.0 * (f0 - f1) / f0) << " not in the report";
+  EXPECT_NE(md.find("seed Fig. 5 set"), std::string::npos);
+  EXPECT_NE(md.find("| clothoid |"), std::string::npos);
+  EXPECT_NE(md.find("| seed_eq11 |"), std::string::npos);
+  EXPECT_NE(md.find("budget"), std::string::npos);
+  for (const char* f : {"search-smoke-qf2.png", "fig7-shapes.png", "fig8-displacements.png",
+                        "fig9-accelerations.png"}) {
+    EXPECT_TRUE(is_png(out / "figures" / f)) << f;
+    EXPECT_NE(md.find(std::string("figures/") + f), std::string::npos) << f;
+  }
+  // The steps file holds every evaluation, the initial one first.
+  const std::string steps = read_all(out / "results-data/smoke-qf2/steps.csv");
+  EXPECT_EQ(std::count(steps.begin(), steps.end(), '\n'), 1 + optimum["evaluations"].get<int>());
+}
+
+TEST(ReportCommand, RefusesToOverwriteWhenACaseFails) {
+  const fs::path out = fresh_dir("report_refuse");
+  fs::create_directories(out / "figures");
+  std::ofstream(out / "results.md") << "the previous report\n";
+  std::ofstream(out / "figures" / "fig7-shapes.png") << "previous figure";
+  const auto run =
+      run_tcopt("report --out " + out.string() + " --plan " +
+                source_path("tests/data/report-smoke/plan-unusable.json") + " --template " +
+                source_path("docs/results.template.md") + " --budget 2 --workers 2");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("refused"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("smoke-unusable"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("smoke-qf2:"), std::string::npos) << "the good case was blamed";
+  EXPECT_EQ(read_all(out / "results.md"), "the previous report\n");
+  EXPECT_EQ(read_all(out / "figures" / "fig7-shapes.png"), "previous figure");
+  EXPECT_FALSE(fs::exists(out / "results-data"));
+}
+
+TEST(ReportCommand, BadOptionsAreUsageErrors) {
+  const fs::path out = fresh_dir("report_bad_options");
+  const auto budget = run_tcopt("report --out " + out.string() + " --budget 0");
+  EXPECT_EQ(budget.exit_code, 2) << budget.output;
+  EXPECT_NE(budget.output.find("--budget"), std::string::npos) << budget.output;
+  const auto plan =
+      run_tcopt("report --out " + out.string() + " --plan " + (out / "none.json").string());
+  EXPECT_EQ(plan.exit_code, 2) << plan.output;
+  EXPECT_FALSE(fs::exists(out / "results.md"));
+}
+
+}  // namespace
+}  // namespace tcopt
