@@ -247,11 +247,7 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw) {
       failures.push_back(rc.planned->name + ": " + why + where);
     }
   }
-  for (const ReferenceRun& r : references) {
-    if (r.status != "ok") {
-      failures.push_back("reference curve " + r.label + ": " + r.status + " (" + r.message + ")");
-    }
-  }
+  // A reference curve that derails is a result (its status is tabulated), not a failure.
   auto fail = [&](const std::string& what) {
     std::string message = what + "; the report in " + o.out.string() +
                           " was left as it was. The runs are kept in " + staging.string() + ":";
@@ -369,7 +365,7 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw) {
   data.provenance = {
       {"generated", utc_now()},
       {"source", source_revision(fs::path(o.plan_path).parent_path())},
-      {"model version (job evaluator of the service)",
+      {"model version (the service's job evaluator)",
        worker::make_job_evaluator()->model_version()},
       {"command", "`" + o.command_line + "`"},
       {"evaluation limit i_lim", o.budget ? std::to_string(*o.budget) +
@@ -378,10 +374,12 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw) {
                                           : std::to_string(case_limit) + " (the cases' own)"},
       {"service", "embedded, " + std::to_string(o.workers) + " worker process(es) x " +
                       std::to_string(o.threads_per_worker) + " thread(s); the " +
-                      std::to_string(plan.cases.size()) + " optimisations ran side by side"},
+                      std::to_string(plan.cases.size()) +
+                      " optimisation(s) ran side by side, sharing the workers"},
       {"wall time", format_value(wall_time_s, 4) + " s in all; reference curves " +
-                        format_value(references_s, 3) + " s (simulated in the report process " +
-                        "while the optimisations ran)"}};
+                        format_value(references_s, 3) +
+                        " s (simulated one after another in the report process while the "
+                        "optimisations ran)"}};
 
   const std::string report = fill_template(template_text, report_blocks(data), o.template_path);
   write_text(staging / "results.md", report);

@@ -65,16 +65,25 @@ std::vector<std::string> qf_names() {
   return names;
 }
 
-/// A table of named values, one row per labelled value map.
-std::string values_table(
-    const std::vector<std::pair<std::string, const std::map<std::string, double>*>>& rows,
-    const std::vector<std::string>& names, const std::string& first_column) {
+/// One row of a values table: a label, the run's status and its named values.
+struct ValuesRow {
+  std::string label;
+  std::string status;
+  const std::map<std::string, double>* values;
+};
+
+/// A table of named values, one row per run. A run that did not finish has only penalty
+/// values, so its cells say its status instead.
+std::string values_table(const std::vector<ValuesRow>& rows, const std::vector<std::string>& names,
+                         const std::string& first_column) {
   std::vector<std::string> head{first_column};
   head.insert(head.end(), names.begin(), names.end());
   std::string out = header(head);
-  for (const auto& [label, values] : rows) {
-    std::vector<std::string> cells{label};
-    for (const auto& n : names) cells.push_back(value_or_dash(*values, n));
+  for (const auto& r : rows) {
+    std::vector<std::string> cells{r.label};
+    for (const auto& n : names) {
+      cells.push_back(r.status == "ok" ? value_or_dash(*r.values, n) : r.status);
+    }
     out += row(cells);
   }
   return out;
@@ -193,23 +202,22 @@ std::string published_table(const ReportData& d) {
 }
 
 std::string published_values_table(const ReportData& d) {
-  std::vector<std::pair<std::string, const std::map<std::string, double>*>> rows;
+  std::vector<ValuesRow> rows;
   for (const char* base : {"seed_eq10", "seed_eq11"}) {
-    if (const ReferenceRun* r = find_reference(d, "classic", base))
-      rows.emplace_back(base, &r->values);
+    if (const ReferenceRun* r = find_reference(d, "classic", base)) {
+      rows.push_back({base, r->status, &r->values});
+    }
   }
   for (const auto& r : d.references) {
-    if (r.kind == "published") rows.emplace_back(r.label, &r.values);
+    if (r.kind == "published") rows.push_back({r.label, r.status, &r.values});
   }
   return values_table(rows, qf_names(), "curve");
 }
 
-std::vector<std::pair<std::string, const std::map<std::string, double>*>> classic_rows(
-    const ReportData& d) {
-  std::vector<std::pair<std::string, const std::map<std::string, double>*>> rows;
+std::vector<ValuesRow> classic_rows(const ReportData& d) {
+  std::vector<ValuesRow> rows;
   for (const auto& r : d.references) {
-    if (r.kind != "classic") continue;
-    rows.emplace_back(r.status == "ok" ? r.label : r.label + " (" + r.status + ")", &r.values);
+    if (r.kind == "classic") rows.push_back({r.label, r.status, &r.values});
   }
   return rows;
 }

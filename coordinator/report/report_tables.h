@@ -16,7 +16,7 @@ struct ReportData {
   std::vector<CaseOutcome> outcomes;  ///< one per plan case, in plan order
   std::vector<ReferenceRun> references;
   /// Where the numbers come from: commit, model version, date, budget, workers, wall time.
-  std::map<std::string, std::string> provenance;
+  std::vector<std::pair<std::string, std::string>> provenance;
   /// Figure file names relative to the report (e.g. "figures/search-fig3.png") by key:
   /// "search:<case>", "shapes", "displacements", "accelerations".
   std::map<std::string, std::string> figures;

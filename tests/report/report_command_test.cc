@@ -90,6 +90,13 @@ TEST(ReportCommand, RefusesToOverwriteWhenACaseFails) {
   EXPECT_EQ(read_all(out / "results.md"), "the previous report\n");
   EXPECT_EQ(read_all(out / "figures" / "fig7-shapes.png"), "previous figure");
   EXPECT_FALSE(fs::exists(out / "results-data"));
+  // The failed runs are kept for inspection where the message says; the test removes them.
+  const auto kept = run.output.find("kept in ");
+  ASSERT_NE(kept, std::string::npos) << run.output;
+  const auto end = run.output.find(':', kept);
+  const fs::path staging = run.output.substr(kept + 8, end - kept - 8);
+  EXPECT_TRUE(fs::exists(staging / "runs" / "smoke-unusable" / "optimise.log")) << staging;
+  fs::remove_all(staging);
 }
 
 TEST(ReportCommand, BadOptionsAreUsageErrors) {

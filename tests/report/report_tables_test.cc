@@ -59,7 +59,9 @@ TEST(ReportPlan, PublishedSetsAreNormalisedByTheSeedsEquations) {
     ++classics;
     const auto& shape = r.content["route"]["sections"][1]["transition"]["shape"];
     EXPECT_EQ(shape["family"], r.label);
-    if (r.label == "wiener_bogen") EXPECT_GT(shape["cg_height_m"].get<double>(), 0.0);
+    if (r.label == "wiener_bogen") {
+      EXPECT_GT(shape["cg_height_m"].get<double>(), 0.0);
+    }
   }
   EXPECT_EQ(classics, 8u);
 }
