@@ -59,6 +59,8 @@ void register_report_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->callback([o, cmd, &exit_code] {
     setup_logging(o->log_level);
+    // A stopped report stops its cases and service (the destructors do) and writes nothing.
+    o->stop = &install_stop_signals();
     // The options that change the numbers, as the report quotes its own command.
     o->command_line = "tcopt report --out " + o->out.string();
     if (o->budget) o->command_line += " --budget " + std::to_string(*o->budget);

@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "common/case/case.h"
 #include "common/track/route.h"
@@ -113,6 +115,16 @@ struct RunningCase {
   std::optional<int> exit_code;
 };
 
+/// Evaluations a `tcopt optimise` log at level info has recorded so far.
+int logged_evaluations(const fs::path& log) {
+  std::ifstream in(log);
+  int count = 0;
+  for (std::string line; std::getline(in, line);) {
+    count += line.find("] evaluation ") != std::string::npos;
+  }
+  return count;
+}
+
 /// Waits for `process` until `deadline`; its exit code, or nullopt (then it is stopped).
 std::optional<int> wait_until(ChildProcess& process, Clock::time_point deadline) {
   const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
@@ -210,7 +222,8 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw) {
     rc.process = std::make_unique<ChildProcess>(
         std::vector<std::string>{binary, "optimise", rc.case_file.string(), "--to",
                                  service.api_endpoint(), "--out", rc.directory.string(),
-                                 "--log-level", o.log_level},
+                                 // Every evaluation is logged to the case's file: the progress.
+                                 "--log-level", "info"},
         rc.log.string());
   }
 
@@ -219,6 +232,30 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw) {
   std::vector<ReferenceRun> references = reference_runs(plan);
   evaluate_reference_runs(references, plan);
   const double references_s = seconds_since(references_started);
+
+  // Progress on stderr while the optimisations run: evaluations logged so far.
+  int total_evaluations = 0;
+  for (const RunningCase& rc : running) {
+    total_evaluations += case_for_run(*rc.planned, o.budget)["optimisation"]["optimiser"].value(
+        "max_evaluations", 100);
+  }
+  for (auto last_print = Clock::now() - std::chrono::hours(1); Clock::now() < deadline;) {
+    int done = 0, finished = 0;
+    for (RunningCase& rc : running) finished += !rc.process->running();
+    if (finished == static_cast<int>(running.size())) break;
+    if (o.stop != nullptr && o.stop->load()) {
+      throw ReportFailed("stopped by a signal; the report in " + o.out.string() +
+                         " was left as it was, the runs so far are in " + staging.string());
+    }
+    if (Clock::now() - last_print > std::chrono::seconds(30)) {
+      for (const RunningCase& rc : running) done += logged_evaluations(rc.log);
+      std::cerr << "report: " << done << " of at most " << total_evaluations << " evaluations, "
+                << finished << " of " << running.size() << " case(s) done, "
+                << static_cast<long>(seconds_since(started)) << " s\n";
+      last_print = Clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
 
   std::vector<std::string> failures;
   std::vector<CaseOutcome> outcomes;

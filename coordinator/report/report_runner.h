@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -36,6 +37,9 @@ struct ReportOptions {
   std::string log_level = "warn";
   /// The command as typed, quoted in the report.
   std::string command_line;
+  /// Set (e.g. by SIGINT or SIGTERM) to stop the run: the cases and the service are stopped
+  /// and ReportFailed is thrown. May be null.
+  const std::atomic<bool>* stop = nullptr;
 
   /// Throws InputError naming the first invalid field (as its command-line option).
   void validate() const;

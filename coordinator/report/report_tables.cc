@@ -238,7 +238,8 @@ std::string classic_criteria_table(const ReportData& d) {
 std::string format_value(double value, int digits) {
   if (std::isnan(value)) return "–";
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  // + 0.0 turns -0 into 0: a coefficient that is zero is printed without a sign.
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value + 0.0);
   return buffer;
 }
 

@@ -111,6 +111,8 @@ TEST(ReportTables, ImprovementIsTheRelativeDecreaseOfTheObjective) {
   EXPECT_FALSE(o.improvement_percent().has_value());
   EXPECT_NE(unusable_reason(o).find("initial"), std::string::npos);
   EXPECT_EQ(format_percent(std::nullopt), "–");
+  EXPECT_EQ(format_value(-0.0), "0");
+  EXPECT_EQ(format_value(-1.23456789e-4), "-0.00012346");
 }
 
 TEST(ReportTables, FillTemplateReplacesEveryPlaceholderAndRejectsUnknownOnes) {
