@@ -188,6 +188,9 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw) {
     fill_template(template_text, empty, o.template_path);
   }
   const std::string binary = o.tcopt_binary.empty() ? current_executable() : o.tcopt_binary;
+  // Taken before anything runs: the numbers are those of the tree as it is now.
+  const std::string generated = utc_now();
+  const std::string source = source_revision(fs::path(o.plan_path).parent_path());
 
   // Everything is made here first; the report directory is touched only at the end.
   const fs::path staging = fs::temp_directory_path() / ("tcopt-report-" + std::to_string(getpid()) +
@@ -400,8 +403,8 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw) {
     case_limit = any.content["optimisation"]["optimiser"].value("max_evaluations", 100);
   }
   data.provenance = {
-      {"generated", utc_now()},
-      {"source", source_revision(fs::path(o.plan_path).parent_path())},
+      {"generated", generated + " (started)"},
+      {"source", source},
       {"model version (the service's job evaluator)",
        worker::make_job_evaluator()->model_version()},
       {"command", "`" + o.command_line + "`"},
