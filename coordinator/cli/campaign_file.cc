@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "common/case/case_file.h"
 #include "common/util/csv_writer.h"
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
@@ -154,7 +155,7 @@ std::vector<CampaignItem> read_campaign(const std::string& path, std::string* na
   std::vector<CampaignItem> items;
   std::set<std::string> labels;
   for (const auto& file : case_files) {
-    const nlohmann::json base = read_json_file(file.string());
+    const nlohmann::json base = cases::read_self_contained_case(file.string());
     if (!base.is_object()) throw InputError(file.string(), "must be a JSON object (a case)");
     const std::string case_name = base.contains("name") && base["name"].is_string()
                                       ? base["name"].get<std::string>()

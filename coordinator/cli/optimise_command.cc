@@ -4,8 +4,8 @@
 #include <iostream>
 #include <memory>
 
+#include "common/case/case_file.h"
 #include "common/util/input_error.h"
-#include "common/util/json_reader.h"
 #include "coordinator/cli/commands.h"
 #include "coordinator/cli/optimisation_run.h"
 #include "coordinator/cli/service_options.h"
@@ -27,8 +27,9 @@ int run_optimise(const OptimiseOptions& o) {
   setup_logging(o.log_level);
   if (o.out.empty()) throw InputError("--out", "must name the output directory");
   const std::filesystem::path case_path(o.case_file);
-  const PreparedOptimisation prepared = prepare_optimisation(
-      read_json_file(o.case_file), case_path.stem().string(), case_path.parent_path());
+  const PreparedOptimisation prepared =
+      prepare_optimisation(cases::read_self_contained_case(o.case_file), case_path.stem().string(),
+                           case_path.parent_path());
   const ServiceSession session = start_service(o.service, o.log_level);
   OptimisationRunOptions run;
   run.out_dir = o.out;

@@ -1,8 +1,8 @@
 // tcopt submit: sends a case with coefficient sets (or a grid) to a running coordinator.
 #include <iostream>
 
+#include "common/case/case_file.h"
 #include "common/util/input_error.h"
-#include "common/util/json_reader.h"
 #include "coordinator/cli/client_connection.h"
 #include "coordinator/cli/commands.h"
 #include "coordinator/results_table.h"
@@ -22,7 +22,7 @@ int run_submit(const SubmitOptions& o) {
   if (o.grid.empty() == o.sets.empty())
     throw InputError("--grid", "give exactly one of --grid and --sets");
   proto::SubmitRequest request;
-  request.case_content = read_json_file(o.case_file);
+  request.case_content = cases::read_self_contained_case(o.case_file);
   if (!o.grid.empty()) {
     request.sweep = coordinator::parse_grid_spec(o.grid, "--grid");
   } else {

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "common/case/case_file.h"
 #include "common/util/input_error.h"
-#include "common/util/json_reader.h"
 #include "coordinator/cli/commands.h"
 #include "coordinator/cli/service_options.h"
 #include "coordinator/cli/service_process.h"
@@ -34,7 +34,7 @@ int run_sweep(const SweepOptions& o) {
     throw InputError("--grid", "give exactly one of --grid and --sets");
   if (o.out.empty()) throw InputError("--out", "must name the output directory");
   proto::SubmitRequest request;
-  request.case_content = read_json_file(o.case_file);
+  request.case_content = cases::read_self_contained_case(o.case_file);
   if (!o.grid.empty()) {
     request.sweep = coordinator::parse_grid_spec(o.grid, "--grid");
   } else {

@@ -1,0 +1,32 @@
+#include "common/case/case_file.h"
+
+#include <filesystem>
+
+#include "common/util/input_error.h"
+#include "common/util/json_reader.h"
+
+namespace tcopt::cases {
+
+nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_directory) {
+  if (!root.is_object()) return root;  // parse_case names the problem
+  for (const char* field : {"vehicle", "track"}) {
+    auto it = root.find(field);
+    if (it == root.end() || !it->is_string()) continue;
+    std::filesystem::path file(it->get<std::string>());
+    if (file.is_relative() && !base_directory.empty()) file = base_directory / file;
+    try {
+      *it = read_json_file(file.string());
+    } catch (const InputError& e) {
+      throw InputError(field,
+                       std::string("names a parameter file that cannot be used: ") + e.what());
+    }
+  }
+  return root;
+}
+
+nlohmann::json read_self_contained_case(const std::string& path) {
+  return self_contained_case(read_json_file(path),
+                             std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace tcopt::cases
