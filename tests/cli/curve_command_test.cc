@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/csv_cells.h"
 #include "tests/support/run_command.h"
 
 namespace tcopt {
@@ -17,13 +18,7 @@ namespace {
 using test_support::fresh_dir;
 using test_support::run_tcopt;
 using test_support::source_path;
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
-  return out;
-}
+constexpr auto split = test_support::split_csv_line;
 
 TEST(CurveCommand, PaperRouteEndToEnd) {
   const auto dir = fresh_dir("curve_paper");
