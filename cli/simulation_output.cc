@@ -116,6 +116,7 @@ SimulationOutput write_simulation(const cases::Case& c, std::span<const double> 
                        {"jacobian_evaluations", e.run.statistics.jacobian_evaluations},
                        {"error_test_failures", e.run.statistics.error_test_failures},
                        {"convergence_failures", e.run.statistics.convergence_failures},
+                       {"samples", e.run.samples},
                        {"wall_time_s", e.run.wall_time_s}};
   {
     std::ofstream file(o.summary_json);

@@ -51,7 +51,8 @@ proto::Outcome SimulationEvaluator::evaluate(const nlohmann::json& case_content,
                       {"rhs_evaluations", static_cast<double>(s.rhs_evaluations)},
                       {"jacobian_evaluations", static_cast<double>(s.jacobian_evaluations)},
                       {"error_test_failures", static_cast<double>(s.error_test_failures)},
-                      {"convergence_failures", static_cast<double>(s.convergence_failures)}};
+                      {"convergence_failures", static_cast<double>(s.convergence_failures)},
+                      {"samples", static_cast<double>(e.run.samples)}};
     put(outcome.solver, "reached_m", e.run.reached_m, outcome);
   } catch (const InputError& e) {
     outcome = {};

@@ -6,9 +6,10 @@ cases/paper-route-traffic-mix.json (loaded and empty car), as `tcopt simulate` c
 into tests/data/two-axle-regression.json. tests/sim/two_axle_regression_test.cc checks them bit
 for bit.
 
-The data were recorded once, with the model of vehicle-sim-3 before the vehicle topology
-(issue 15: the two-axle car written into the model's code); they are the reference the
-topology model must reproduce. Do not record them again to make a change pass.
+The first record (vehicle-sim-3) was made with the model before the vehicle topology (issue 15:
+the two-axle car written into the model's code), and the topology model reproduced it bit for
+bit. Record again only in the commit that changes sim::kModelVersion on purpose (the test
+checks that the record's version is the model's); never to make a refactoring pass.
 
 Usage: /usr/bin/python3 scripts/record-two-axle-regression.py [build/bin/tcopt]
 """
@@ -60,9 +61,9 @@ def main():
         entries.append(entry)
         print(f"{label}: QF7 {summary['qf']['QF7']!r}")
     data = {
-        "what": "QF1-QF9 and criteria of the pre-topology two-axle model (the car written into "
-                "the model's code), model version " + model_version() + "; reference of the "
-                "vehicle topology model (issue 15), compared bit for bit",
+        "what": "QF1-QF9 and criteria of the two-axle car, model version " + model_version() +
+                ", compared bit for bit; the first record (vehicle-sim-3) was made with the "
+                "pre-topology model and reproduced by the topology model (issue 15)",
         "model_version": model_version(),
         "recorded_with": "scripts/record-two-axle-regression.py",
         "runs": entries,

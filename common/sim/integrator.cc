@@ -132,6 +132,7 @@ Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_
   if (options.min_step_s > 0.0) d.check(CVodeSetMinStep(d.cvode, options.min_step_s), "MinStep");
   // Without this CVODE stops after 10 failures of the RHS to evaluate in one step.
   d.check(CVodeSetMaxConvFails(d.cvode, 20), "CVodeSetMaxConvFails");
+  d.check(CVodeSetMaxOrd(d.cvode, options.max_order), "CVodeSetMaxOrd");
 }
 
 Integrator::~Integrator() = default;
@@ -205,6 +206,12 @@ IntegratorStatistics Integrator::statistics() const {
   sunrealtype h = 0.0;
   if (CVodeGetLastStep(d.cvode, &h) == CV_SUCCESS) s.last_step_s = h;
   return s;
+}
+
+double Integrator::last_step_s() const {
+  sunrealtype h = 0.0;
+  if (impl_->cvode == nullptr || CVodeGetLastStep(impl_->cvode, &h) != CV_SUCCESS) return 0.0;
+  return h;
 }
 
 double Integrator::wall_time_s() const { return impl_->wall_s; }

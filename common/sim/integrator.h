@@ -49,6 +49,8 @@ class Integrator {
   /// The state at time(); valid until the next advance_to().
   std::span<const double> state() const;
   IntegratorStatistics statistics() const;
+  /// Size of the last internal step in s (0 before the first); cheaper than statistics().
+  double last_step_s() const;
   /// Wall time spent inside advance_to() so far, in s.
   double wall_time_s() const;
 

@@ -20,6 +20,10 @@ void IntegratorOptions::validate(const std::string& path) const {
   // Beyond a day the limit is no limit (and 1e10 s overflows the clock's count).
   require_in_range(name("wall_clock_limit_s"), wall_clock_limit_s, 0.0, kMaxWallClockLimit_s);
   require_in_range(name("min_step_s"), min_step_s, 0.0, 1e-3);
+  if (max_order < 1 || max_order > 5) {
+    throw InputError(name("max_order"),
+                     "is " + std::to_string(max_order) + "; it must be in [1, 5]");
+  }
 }
 
 }  // namespace tcopt::sim

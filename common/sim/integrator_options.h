@@ -29,6 +29,9 @@ struct IntegratorOptions {
   /// solver_failed at once instead of creeping on with ever smaller steps until max_steps.
   /// Far below any time scale of the vehicle-track model. Must be in [0, 1e-3].
   double min_step_s = 1e-12;
+  /// Highest order of the BDF method, CVODE's full range by default. Must be in [1, 5].
+  /// The vehicle-track simulation sets 2 (SimulationSettings, the reason there).
+  int max_order = 5;
 
   /// Throws InputError naming the field (prefixed by `path`, e.g. "case.solver"), its value
   /// and the allowed range.

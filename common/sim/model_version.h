@@ -11,6 +11,8 @@ namespace tcopt::sim {
 //   vehicle-sim-3  creepages at the yawed wheelset's true contact point (contact lead, frame
 //                  following the yaw), patch centre midway through the overlap (r − δ/2);
 //                  default solver tolerances rtol 1e-5, atol 1e-7 (were 1e-4, 1e-6)
-inline constexpr const char* kModelVersion = "vehicle-sim-3";
+//   vehicle-sim-4  BDF order at most 2 (was 5); QF samples skip grid points inside one long
+//                  internal step (within 0.08 % of vehicle-sim-3, tests/data/accuracy-guard)
+inline constexpr const char* kModelVersion = "vehicle-sim-4";
 
 }  // namespace tcopt::sim

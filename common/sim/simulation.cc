@@ -17,21 +17,26 @@ namespace {
 
 using vehicle::StateLayout;
 
-// Per-wheel derailment watch: sliding mean of Y/Q and distance without load.
+// Per-wheel derailment watch: sliding mean of Y/Q and distance without load. Distances are
+// counted in whole steps of the sample grid: a sample stands for the grid steps since the
+// previous one (1 where the samples are dense, more where they skip, run_simulation).
 class DerailmentWatch {
  public:
   DerailmentWatch(const StateLayout& layout, const DerailmentLimits& limits, double sample_step_m)
       : layout_(layout),
         limits_(limits),
-        window_samples_(std::max<std::size_t>(
-            1, static_cast<std::size_t>(std::lround(limits.nadal_window_m / sample_step_m)))),
+        window_steps_(std::max<long long>(
+            1, static_cast<long long>(std::lround(limits.nadal_window_m / sample_step_m)))),
         sample_step_m_(sample_step_m),
         y_over_q_(2 * layout.wheelset_count()),
         sum_(2 * layout.wheelset_count(), 0.0),
-        unloaded_samples_(2 * layout.wheelset_count(), 0) {}
+        covered_steps_(2 * layout.wheelset_count(), 0),
+        unloaded_steps_(2 * layout.wheelset_count(), 0) {}
 
-  /// Returns a message when the sample shows derailment, empty otherwise.
-  std::string check(const double* y, const vehicle::ModelOutputs& out) {
+  /// Returns a message when the sample, standing for `grid_steps` steps of the sample grid,
+  /// shows derailment; empty otherwise.
+  std::string check(const double* y, const vehicle::ModelOutputs& out, long long grid_steps) {
+    const double weight = static_cast<double>(grid_steps);
     for (std::size_t i = 0; i < layout_.wheelset_count(); ++i) {
       const double rel = y[layout_.wheelset(i) + StateLayout::kWsY] - y[layout_.track(i)];
       // Counted 1-based in file order, as the track columns (track<k>_y_m) are.
@@ -44,24 +49,30 @@ class DerailmentWatch {
       for (std::size_t side = 0; side < 2; ++side) {
         const vehicle::WheelOutput& w = out.wheels[i][side];
         const std::size_t k = 2 * i + side;
+        // The window's mean weighs each sample by the grid steps it stands for; with every
+        // sample one step it is the plain mean of the last window_steps_ samples.
         auto& history = y_over_q_[k];
-        history.push_back(w.y_over_q());
-        sum_[k] += w.y_over_q();
-        if (history.size() > window_samples_) {
-          sum_[k] -= history.front();
+        history.push_back({w.y_over_q(), grid_steps});
+        sum_[k] += w.y_over_q() * weight;
+        covered_steps_[k] += grid_steps;
+        while (covered_steps_[k] - history.front().second >= window_steps_) {
+          sum_[k] -= history.front().first * static_cast<double>(history.front().second);
+          covered_steps_[k] -= history.front().second;
           history.pop_front();
         }
         const char* name = side == 0 ? "left" : "right";
-        if (history.size() == window_samples_ && sum_[k] / window_samples_ > limits_.nadal_limit) {
-          return wheelset + " " + name + " wheel: Y/Q over " +
-                 std::to_string(limits_.nadal_window_m) + " m is " +
-                 std::to_string(sum_[k] / window_samples_) + ", above the Nadal limit " +
-                 std::to_string(limits_.nadal_limit);
+        if (covered_steps_[k] >= window_steps_) {
+          const double mean = sum_[k] / static_cast<double>(covered_steps_[k]);
+          if (mean > limits_.nadal_limit) {
+            return wheelset + " " + name + " wheel: Y/Q over " +
+                   std::to_string(limits_.nadal_window_m) + " m is " + std::to_string(mean) +
+                   ", above the Nadal limit " + std::to_string(limits_.nadal_limit);
+          }
         }
-        // Counted in samples, each standing for one sample step: a sum of steps would pass
-        // the distance one sample early by rounding (20 × 0.05 m sums to just above 1 m).
-        unloaded_samples_[k] = w.vertical_force_q_n > 0.0 ? 0 : unloaded_samples_[k] + 1;
-        const double unloaded_m = static_cast<double>(unloaded_samples_[k]) * sample_step_m_;
+        // Counted in grid steps, each standing for one sample step: a sum of distances would
+        // pass the limit one sample early by rounding (20 × 0.05 m sums to just above 1 m).
+        unloaded_steps_[k] = w.vertical_force_q_n > 0.0 ? 0 : unloaded_steps_[k] + grid_steps;
+        const double unloaded_m = static_cast<double>(unloaded_steps_[k]) * sample_step_m_;
         if (unloaded_m > limits_.lift_off_distance_m) {
           return wheelset + " " + name + " wheel lifted off for " + std::to_string(unloaded_m) +
                  " m";
@@ -74,15 +85,31 @@ class DerailmentWatch {
  private:
   const StateLayout& layout_;
   DerailmentLimits limits_;
-  std::size_t window_samples_;
+  long long window_steps_;
   double sample_step_m_;
-  // Per wheel, 2·wheelset + side.
-  std::vector<std::deque<double>> y_over_q_;
+  // Per wheel, 2·wheelset + side: (Y/Q, grid steps it stands for), oldest first.
+  std::vector<std::deque<std::pair<double, long long>>> y_over_q_;
   std::vector<double> sum_;
-  std::vector<long long> unloaded_samples_;
+  std::vector<long long> covered_steps_;
+  std::vector<long long> unloaded_steps_;
 };
 
 }  // namespace
+
+long long next_sample(long long k, double step_in_grid_steps, long long per_output) {
+  // The skip is a divisor of per_output and the sample a multiple of it, so samples of runs
+  // whose steps differ a little still fall on the same grid points (less noise in the QFs
+  // than skipping by the step's exact length: 0.045 % against 0.051 % spread of QF7 over
+  // coefficient changes of 1e-9, docs/model.md Sec. 9).
+  long long ahead = 1;  // also for a step that is not a number
+  if (step_in_grid_steps >= static_cast<double>(per_output)) {
+    ahead = per_output;
+  } else if (step_in_grid_steps >= 1.0) {
+    ahead = static_cast<long long>(step_in_grid_steps);  // truncation: floor of a positive
+  }
+  while (per_output % ahead != 0) --ahead;
+  return (k / ahead + 1) * ahead;
+}
 
 std::string quality_function_name(int index) { return "QF" + std::to_string(index + 1); }
 
@@ -168,7 +195,16 @@ RunResult run_simulation(const RunInputs& in,
   const long long per_output =
       std::max<long long>(1, std::llround(set.output_step_m / set.sample_step_m));
 
-  for (long long k = 0; k <= samples; ++k) {
+  // The samples lie on a grid of sample_step_m, but where one internal step of the
+  // integrator spans several grid points the solution there is one interpolating polynomial:
+  // sampling it finer adds model evaluations, not information. So the next sample is as many
+  // grid steps ahead as the last internal step covered (at least one, never past the next
+  // history row, so every row is a sample). Where the dynamics are fast (flange contact) the
+  // steps are shorter than the grid and every grid point is a sample. The choice depends on
+  // the integration only, not on whether a history is written, so runs with and without one
+  // give the same QFs.
+  long long previous = 0;
+  for (long long k = 0;;) {
     const double s = std::min(start + k * set.sample_step_m, end);
     if (k > 0) {
       const AdvanceResult step = integrator.advance_to((s - start) / in.speed_mps);
@@ -192,12 +228,19 @@ RunResult run_simulation(const RunInputs& in,
     result.max_body_specific_force_mps2 = std::max(
         result.max_body_specific_force_mps2, std::abs(outputs.body_lateral_specific_force_mps2));
     qf.add(s, quality_integrands(layout, y.data(), ydot.data(), outputs));
+    ++result.samples;
     if (on_output && (k % per_output == 0 || k == samples)) {
       on_output(RunSample{s, integrator.time(), y, ydot, &outputs, &layout});
     }
-    const std::string derailed = watch.check(y.data(), outputs);
+    const std::string derailed =
+        watch.check(y.data(), outputs, std::max<long long>(1, k - previous));
     if (!derailed.empty())
       return finish(RunStatus::kDerailed, derailed + " at s = " + std::to_string(s) + " m");
+    if (k == samples) break;
+    previous = k;
+    k = std::min(
+        next_sample(k, integrator.last_step_s() * in.speed_mps / set.sample_step_m, per_output),
+        samples);
   }
   result.statistics = integrator.statistics();
   result.qf = qf.values();

@@ -54,7 +54,16 @@ struct RunResult {
   double max_y_over_q = 0.0;                  ///< largest instantaneous wheel Y/Q
   double max_relative_lateral_m = 0.0;        ///< largest |wheelset lateral relative to its rails|
   double max_body_specific_force_mps2 = 0.0;  ///< largest |body lateral accelerometer reading|
+  long long samples = 0;  ///< samples evaluated for the QFs and derailment checks (run_simulation)
 };
+
+/// The sample after grid point `k` (samples lie on the grid of sample_step_m) when the
+/// integrator's last internal step spanned `step_in_grid_steps` grid steps: that many ahead
+/// (at least 1), rounded down to a divisor of `per_output` (the grid steps between history
+/// rows, >= 1), the sample a multiple of it, so every history row is a sample. Where one
+/// internal step spans several grid points the solution there is one interpolating
+/// polynomial: sampling it finer adds model evaluations, not information.
+long long next_sample(long long k, double step_in_grid_steps, long long per_output);
 
 /// Runs one simulation from the static equilibrium at settings.start_m to the end. Never
 /// throws for a physical failure: derailment, solver failure and timeout are statuses.

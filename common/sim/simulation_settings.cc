@@ -61,6 +61,12 @@ SimulationSettings parse_simulation_settings(const nlohmann::json& json, const s
   s.solver.max_step_s = r.number_or("max_step_s", s.solver.max_step_s);
   s.solver.max_steps = r.integer_or("max_steps", s.solver.max_steps);
   s.solver.wall_clock_limit_s = r.number_or("wall_clock_limit_s", s.solver.wall_clock_limit_s);
+  const long long max_order = r.integer_or("max_order", s.solver.max_order);
+  if (max_order < 1 || max_order > 5) {  // before the narrowing to int
+    throw InputError(join(path, "max_order"),
+                     "is " + std::to_string(max_order) + "; it must be in [1, 5]");
+  }
+  s.solver.max_order = static_cast<int>(max_order);
   s.output_step_m = r.number_or("output_step_m", s.output_step_m);
   s.sample_step_m = r.number_or("sample_step_m", s.sample_step_m);
   s.start_m = r.number_or("start_m", s.start_m);

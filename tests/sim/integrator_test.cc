@@ -102,6 +102,11 @@ TEST(IntegratorOptions, EachBadFieldIsNamed) {
   o = {};
   o.min_step_s = -1e-12;
   EXPECT_EQ(field_of(o), "case.solver.min_step_s");
+  for (int order : {0, 6}) {
+    o = {};
+    o.max_order = order;
+    EXPECT_EQ(field_of(o), "case.solver.max_order");
+  }
 }
 
 TEST(Integrator, StiffLinearSystemMatchesItsExactSolution) {
@@ -144,6 +149,34 @@ TEST(Integrator, DampedOscillatorMatchesItsExactSolution) {
   }
   EXPECT_LT(worst, 1e-6);
   EXPECT_DOUBLE_EQ(integrator.time(), 1.0);
+}
+
+// The simulation's order limit (2) and CVODE's full BDF range (5, the default) both follow
+// the exact solution; on a smooth solution the A-stable order 2 needs more steps for the same
+// local tolerance, which is why the limit is a setting and not a constant.
+TEST(Integrator, EveryOrderLimitFollowsTheDampedOscillator) {
+  const double w = DampedOscillator::kOmega, z = DampedOscillator::kZeta;
+  const double wd = w * std::sqrt(1.0 - z * z);
+  long long steps[6] = {};
+  for (int order : {2, 5}) {
+    DampedOscillator system;
+    IntegratorOptions options;
+    options.relative_tolerance = 1e-9;
+    options.absolute_tolerance = 1e-12;
+    options.max_order = order;
+    Integrator integrator(system, std::vector<double>{1.0, 0.0}, 0.0, options);
+    double worst = 0.0;
+    for (int i = 1; i <= 200; ++i) {
+      const double t = 0.005 * i;
+      ASSERT_EQ(integrator.advance_to(t).status, RunStatus::kOk) << "order " << order;
+      const double exact =
+          std::exp(-z * w * t) * (std::cos(wd * t) + z * w / wd * std::sin(wd * t));
+      worst = std::max(worst, std::abs(integrator.state()[0] - exact));
+    }
+    EXPECT_LT(worst, 1e-5) << "order " << order;
+    steps[order] = integrator.statistics().steps;
+  }
+  EXPECT_GT(steps[2], steps[5]);
 }
 
 TEST(Integrator, NonFiniteRightHandSideEndsWithSolverFailed) {

@@ -1,6 +1,8 @@
 // The seed's route (Sec. 4) with the Eq. (11) curve: runs to the end with finite,
 // reproducible QFs, and a curve with a curvature kink excites more.
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +57,52 @@ TEST(SeedRoute, QualityFunctionsAreReproducibleBitForBit) {
   ASSERT_EQ(a.run.status, RunStatus::kOk) << a.run.message;
   for (std::size_t q = 0; q < a.run.qf.size(); ++q) EXPECT_EQ(a.run.qf[q], b.run.qf[q]) << q;
   EXPECT_EQ(a.run.statistics.steps, b.run.statistics.steps);
+}
+
+TEST(SeedRoute, AHistoryChangesNoValueAndEveryRowIsASample) {
+  // The samples skip grid points inside long integrator steps (next_sample); the choice must
+  // not depend on whether a history is written, and every history row must be a sample.
+  const cases::Case c = cases::parse_case(paper_route());
+  const Evaluation quiet = evaluate(c, {});
+  std::vector<double> rows_m;
+  const Evaluation recorded =
+      evaluate(c, {}, [&](const RunSample& sample) { rows_m.push_back(sample.s_m); });
+  ASSERT_EQ(quiet.run.status, RunStatus::kOk) << quiet.run.message;
+  for (std::size_t q = 0; q < quiet.run.qf.size(); ++q) {
+    EXPECT_EQ(quiet.run.qf[q], recorded.run.qf[q]) << q;
+  }
+  EXPECT_EQ(quiet.run.samples, recorded.run.samples);
+  // 252.5 m at 0.5 m: rows at 0, 0.5, ..., 252.5 m.
+  ASSERT_EQ(rows_m.size(), 506u);
+  for (std::size_t i = 0; i < rows_m.size(); ++i) EXPECT_NEAR(rows_m[i], 0.5 * i, 1e-9) << i;
+  // Fewer samples than the 0.05 m grid has points (5 051), but more than the rows: the
+  // flange-contact stretch of the transition is sampled on every grid point.
+  EXPECT_LT(quiet.run.samples, 5051);
+  EXPECT_GT(quiet.run.samples, 2 * 506);
+}
+
+TEST(SampleGrid, TheNextSampleIsAsFarAsTheStepReachesOnADivisorOfTheRowSpacing) {
+  // Steps shorter than the grid, or not a number: the next grid point.
+  EXPECT_EQ(next_sample(7, 0.3, 10), 8);
+  EXPECT_EQ(next_sample(7, std::nan(""), 10), 8);
+  EXPECT_EQ(next_sample(7, -1.0, 10), 8);
+  // 3.7 grid steps: 3 is no divisor of 10, so 2, the next multiple of 2 after 7.
+  EXPECT_EQ(next_sample(7, 3.7, 10), 8);
+  EXPECT_EQ(next_sample(8, 3.7, 10), 10);
+  EXPECT_EQ(next_sample(10, 5.0, 10), 15);
+  // Longer than a row spacing: the next row.
+  EXPECT_EQ(next_sample(12, 1e9, 10), 20);
+  EXPECT_EQ(next_sample(12, std::numeric_limits<double>::infinity(), 10), 20);
+  // One grid step between rows (critical-speed runs): every grid point.
+  EXPECT_EQ(next_sample(12, 50.0, 1), 13);
+  // Whatever the steps, no row is skipped.
+  for (double step : {0.5, 1.0, 2.5, 3.0, 4.9, 6.0, 7.5, 9.99, 11.0}) {
+    for (long long k = 0; k < 40; ++k) {
+      const long long next = next_sample(k, step, 10);
+      EXPECT_GT(next, k);
+      EXPECT_LE(next, (k / 10 + 1) * 10) << k << " " << step;
+    }
+  }
 }
 
 TEST(SeedRoute, ACurvatureKinkExcitesTheWheelsetsMoreThanEq11) {

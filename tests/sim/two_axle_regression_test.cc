@@ -1,9 +1,11 @@
 // The two-axle car's results bit for bit: the seed route, the seed-study optima and the
 // traffic mix's conditions give exactly the QFs and criteria recorded in
-// tests/data/two-axle-regression.json (scripts/record-two-axle-regression.py) with the model
-// before the vehicle topology (vehicle-sim-3, the car written into the model's code). The
-// topology model assembles the same equations in the same arithmetic order, so nothing may
-// move, not even in the last bit.
+// tests/data/two-axle-regression.json (scripts/record-two-axle-regression.py) for the current
+// model version. The first record (vehicle-sim-3) came from the model before the vehicle
+// topology (the car written into the model's code), which the topology model reproduced in
+// every bit; since then the record changes only with sim::kModelVersion, so a refactoring
+// that moves any value, even in the last bit, fails here. (The accuracy guard bounds how far
+// a deliberate change may move them.)
 #include <cmath>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 #include "common/case/case_file.h"
 #include "common/case/conditions.h"
 #include "common/sim/evaluate.h"
+#include "common/sim/model_version.h"
 #include "common/util/json_reader.h"
 #include "tests/support/run_command.h"
 
@@ -27,9 +30,11 @@ double exact_value(const nlohmann::json& entry) {
   return v;
 }
 
-TEST(TwoAxleRegression, SeedRouteOptimaAndTrafficMixAreBitEqualToThePreTopologyModel) {
+TEST(TwoAxleRegression, SeedRouteOptimaAndTrafficMixAreBitEqualToTheRecord) {
   const nlohmann::json data =
       read_json_file(test_support::source_path("tests/data/two-axle-regression.json"));
+  ASSERT_EQ(data.at("model_version").get<std::string>(), kModelVersion)
+      << "a deliberate model change records the data again in the same commit";
   int compared = 0;
   for (const nlohmann::json& run : data.at("runs")) {
     const std::string label = run.at("label").get<std::string>();
@@ -66,22 +71,21 @@ TEST(TwoAxleRegression, SeedRouteOptimaAndTrafficMixAreBitEqualToThePreTopologyM
 
 TEST(TwoAxleRegression, TheTwoAxleFormatGivesTheTopologyFilesResultsBitForBit) {
   // The seed route with the car inline in the older format (as case files written before the
-  // topology have it) against the recorded results of the topology file.
-  const nlohmann::json data =
-      read_json_file(test_support::source_path("tests/data/two-axle-regression.json"));
-  const nlohmann::json& seed = data.at("runs").at(0);
-  ASSERT_EQ(seed.at("case").get<std::string>(), "cases/paper-route.json");
+  // topology have it) against the same route with the topology file.
   nlohmann::json root =
       cases::read_self_contained_case(test_support::source_path("cases/paper-route.json"));
+  const Evaluation topology = evaluate(cases::parse_case(root), {});
+  ASSERT_EQ(topology.run.status, RunStatus::kOk) << topology.run.message;
   root["vehicle"] = read_json_file(
       test_support::source_path("tests/data/two-axle-freight-car-legacy-format.json"));
   ASSERT_TRUE(root["vehicle"].contains("semi_wheelbase_m"));
-  const Evaluation e = evaluate(cases::parse_case(root), {});
-  ASSERT_EQ(e.run.status, RunStatus::kOk) << e.run.message;
+  const Evaluation legacy = evaluate(cases::parse_case(root), {});
+  ASSERT_EQ(legacy.run.status, RunStatus::kOk) << legacy.run.message;
   for (int q = 0; q < kQualityFunctionCount; ++q) {
-    const std::string name = quality_function_name(q);
-    EXPECT_EQ(e.run.qf[q], exact_value(seed.at("qf").at(name))) << name;
+    EXPECT_EQ(legacy.run.qf[q], topology.run.qf[q]) << quality_function_name(q);
   }
+  EXPECT_EQ(legacy.run.statistics.steps, topology.run.statistics.steps);
+  EXPECT_EQ(legacy.criteria, topology.criteria);
 }
 
 }  // namespace
