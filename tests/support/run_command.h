@@ -2,6 +2,7 @@
 // Runs the built tcopt binary as a user would, for CLI tests.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -26,9 +27,11 @@ inline CommandRun run_tcopt(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-/// A fresh empty directory under the build tree's temp area, named after the test.
+/// A fresh empty directory in the temp area, named after the test and this process, so that
+/// test runs of two build trees at the same time cannot empty each other's directories.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("tcopt_test_" + name);
+  auto dir = std::filesystem::temp_directory_path() /
+             ("tcopt_test_" + std::to_string(getpid()) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
