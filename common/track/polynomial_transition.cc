@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "common/track/horner.h"
 #include "common/util/input_error.h"
@@ -178,12 +179,21 @@ void PolynomialTransition::find_trim_pieces() {
   const auto f = [this](double eta, double level) {
     return horner(g_.data(), g_degree_, eta) - level;
   };
+  // g at every scan point, once for both levels and with the points as the inner loop (which
+  // the compiler vectorises): the same operations in the same order as horner() per point,
+  // so the same bits. Building a route (every job, synthetic ones too) was dominated by this.
+  std::vector<double> scan_eta(kScan + 1), scan_g(kScan + 1, g_[g_degree_]);
+  for (int j = 0; j <= kScan; ++j) scan_eta[j] = static_cast<double>(j) / kScan;
+  for (int k = g_degree_ - 1; k >= 0; --k) {
+    const double c = g_[k];
+    for (int j = 0; j <= kScan; ++j) scan_g[j] = scan_g[j] * scan_eta[j] + c;
+  }
   for (double level : {0.0, 1.0}) {
     double a = 0.0;
-    double fa = f(a, level);
+    double fa = scan_g[0] - level;
     for (int j = 1; j <= kScan; ++j) {
-      const double b = static_cast<double>(j) / kScan;
-      const double fb = f(b, level);
+      const double b = scan_eta[j];
+      const double fb = scan_g[j] - level;
       const bool a_side = fa > kSlack, a_other = fa < -kSlack;
       const bool b_side = fb > kSlack, b_other = fb < -kSlack;
       if ((a_side && b_other) || (a_other && b_side)) {
