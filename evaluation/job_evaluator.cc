@@ -29,13 +29,26 @@ class CaseEvaluator final : public JobEvaluator {
     }
     return choose(case_content).evaluate(case_content, coefficients);
   }
+  std::shared_ptr<const PreparedCase> prepare(nlohmann::json case_content) const override {
+    if (has_conditions(case_content)) return JobEvaluator::prepare(std::move(case_content));
+    const JobEvaluator& chosen = choose(case_content);
+    return chosen.prepare(std::move(case_content));
+  }
+  proto::Outcome evaluate(const PreparedCase& prepared,
+                          const std::vector<double>& coefficients) const override {
+    if (has_conditions(prepared.content())) return evaluate(prepared.content(), coefficients);
+    return choose(prepared.content()).evaluate(prepared, coefficients);
+  }
 
  private:
   // A job is one simulation: a case with conditions is split into one job per condition by
   // its sender (cases::condition_case); evaluated whole it would silently run only the
   // case's own speed and vehicle.
+  static bool has_conditions(const nlohmann::json& case_content) {
+    return case_content.is_object() && case_content.contains("conditions");
+  }
   static void refuse_conditions(const nlohmann::json& case_content) {
-    if (case_content.is_object() && case_content.contains("conditions")) {
+    if (has_conditions(case_content)) {
       throw InputError("conditions",
                        "a job is one condition; send one job per condition "
                        "(tcopt optimise and tcopt simulate split a case with conditions)");

@@ -10,6 +10,18 @@
 
 namespace tcopt::evaluation {
 
+/// What a worker keeps of a case between its jobs (JobEvaluator::prepare): the case as sent
+/// and whatever an evaluator derives from it once instead of for every job.
+class PreparedCase {
+ public:
+  explicit PreparedCase(nlohmann::json content) : content_(std::move(content)) {}
+  virtual ~PreparedCase() = default;
+  const nlohmann::json& content() const { return content_; }
+
+ private:
+  nlohmann::json content_;
+};
+
 /// What a worker runs for one job: a case and one set of coefficients in, an outcome out.
 /// Implementations are stateless or immutable: evaluate() is called concurrently from the
 /// worker's compute threads, and equal inputs give bit-identical outcomes.
@@ -30,6 +42,20 @@ class JobEvaluator {
   /// outcome with status invalid_input and a message naming the field.
   virtual proto::Outcome evaluate(const nlohmann::json& case_content,
                                   const std::vector<double>& coefficients) const = 0;
+
+  /// Made once per case by a worker and shared by its compute threads, for every job of the
+  /// case. Never throws: what cannot be prepared is found again, and reported as an outcome,
+  /// by evaluate(). This default keeps the case as it is.
+  virtual std::shared_ptr<const PreparedCase> prepare(nlohmann::json case_content) const {
+    return std::make_shared<const PreparedCase>(std::move(case_content));
+  }
+
+  /// evaluate() on a case prepare() made (by this evaluator): the same outcome, bit for bit.
+  /// This default evaluates the case's content.
+  virtual proto::Outcome evaluate(const PreparedCase& prepared,
+                                  const std::vector<double>& coefficients) const {
+    return evaluate(prepared.content(), coefficients);
+  }
 };
 
 /// The evaluation the service runs, the one place that chooses the model: the vehicle-track

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <optional>
 #include <thread>
 
 #include "common/case/case.h"
@@ -67,11 +68,64 @@ void SyntheticEvaluator::check(const nlohmann::json& case_content,
   (void)synthetic::synthetic_value(*c.synthetic, problem_coefficients(c, coefficients));
 }
 
+namespace {
+
+/// A synthetic case parsed once, or why it cannot be.
+class PreparedSynthetic final : public PreparedCase {
+ public:
+  explicit PreparedSynthetic(nlohmann::json content) : PreparedCase(std::move(content)) {
+    try {
+      parsed_ = cases::parse_case(this->content());
+    } catch (const InputError& e) {
+      error_ = e.what();
+    } catch (const std::exception&) {
+      unparsed_ = true;  // evaluate() meets it again, as it would without preparing
+    }
+  }
+  const std::optional<cases::Case>& parsed() const { return parsed_; }
+  const std::string& error() const { return error_; }
+  bool unparsed() const { return unparsed_; }
+
+ private:
+  std::optional<cases::Case> parsed_;
+  std::string error_;
+  bool unparsed_ = false;
+};
+
+proto::Outcome invalid_input(const std::string& message) {
+  proto::Outcome outcome;
+  outcome.status = sim::RunStatus::kInvalidInput;
+  outcome.message = message;
+  return outcome;
+}
+
+}  // namespace
+
+std::shared_ptr<const PreparedCase> SyntheticEvaluator::prepare(nlohmann::json case_content) const {
+  return std::make_shared<const PreparedSynthetic>(std::move(case_content));
+}
+
+proto::Outcome SyntheticEvaluator::evaluate(const PreparedCase& prepared,
+                                            const std::vector<double>& coefficients) const {
+  const auto* synthetic = dynamic_cast<const PreparedSynthetic*>(&prepared);
+  if (!synthetic || synthetic->unparsed()) return evaluate(prepared.content(), coefficients);
+  if (!synthetic->parsed()) return invalid_input(synthetic->error());
+  return evaluate_parsed(*synthetic->parsed(), coefficients);
+}
+
 proto::Outcome SyntheticEvaluator::evaluate(const nlohmann::json& case_content,
                                             const std::vector<double>& coefficients) const {
+  try {
+    return evaluate_parsed(cases::parse_case(case_content), coefficients);
+  } catch (const InputError& e) {
+    return invalid_input(e.what());
+  }
+}
+
+proto::Outcome SyntheticEvaluator::evaluate_parsed(const cases::Case& c,
+                                                   const std::vector<double>& coefficients) {
   proto::Outcome outcome;
   try {
-    const cases::Case c = cases::parse_case(case_content);
     if (!c.synthetic) throw InputError("synthetic", "the case names no synthetic problem");
     const double f =
         synthetic::synthetic_value(*c.synthetic, problem_coefficients(c, coefficients));

@@ -2,6 +2,10 @@
 
 #include "evaluation/job_evaluator.h"
 
+namespace tcopt::cases {
+struct Case;
+}
+
 namespace tcopt::evaluation {
 
 /// A case's "synthetic" analytic problem (common/synthetic/synthetic_problem.h) in place of
@@ -17,6 +21,15 @@ class SyntheticEvaluator final : public JobEvaluator {
              const std::vector<double>& coefficients) const override;
   proto::Outcome evaluate(const nlohmann::json& case_content,
                           const std::vector<double>& coefficients) const override;
+  /// Parses the case (and loads its vehicle) once: a zero-cost job then costs its worker
+  /// only its route, built with the job's coefficients to validate them.
+  std::shared_ptr<const PreparedCase> prepare(nlohmann::json case_content) const override;
+  proto::Outcome evaluate(const PreparedCase& prepared,
+                          const std::vector<double>& coefficients) const override;
+
+ private:
+  static proto::Outcome evaluate_parsed(const cases::Case& c,
+                                        const std::vector<double>& coefficients);
 };
 
 /// True when the case names a synthetic problem (its "synthetic" key), so that the service

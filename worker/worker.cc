@@ -86,9 +86,11 @@ struct Worker::Impl {
   std::deque<std::pair<std::string, std::string>> outbox;
   Clock::time_point last_announce{};
 
-  // Cases this worker has been sent, by content hash (valid across reconnections).
-  std::map<std::string, std::shared_ptr<const nlohmann::json>> cases;
-  std::map<std::string, std::shared_ptr<const nlohmann::json>> job_cases;  // by job id
+  // Cases this worker has been sent, by content hash (valid across reconnections), each
+  // prepared once for all its jobs (JobEvaluator::prepare).
+  using Prepared = std::shared_ptr<const evaluation::PreparedCase>;
+  std::map<std::string, Prepared> cases;
+  std::map<std::string, Prepared> job_cases;  // by job id
 
   void compute_loop() {
     // Computation must not delay the socket thread's heartbeats on a crowded machine.
@@ -99,7 +101,7 @@ struct Worker::Impl {
     out.connect(results_endpoint);
     for (;;) {
       proto::Job job;
-      std::shared_ptr<const nlohmann::json> case_content;
+      Prepared case_content;
       {
         std::unique_lock lock(mutex);
         wake.wait(lock, [&] { return stopping || !pending.empty(); });
@@ -123,6 +125,7 @@ struct Worker::Impl {
         spdlog::error("worker {}: job {}: {}", id, job.job_id, e.what());
       }
       result.evaluate_s = seconds_since(start);
+      spdlog::debug("worker {}: job {} evaluated in {:.6f} s", id, job.job_id, result.evaluate_s);
       const std::string text = proto::encode(result);
       // [job id, result]. Never block here: after run() has returned nobody reads, and the
       // destructor joins.
@@ -176,9 +179,9 @@ struct Worker::Impl {
       return true;
     }
     if (auto* job = std::get_if<proto::Job>(&m)) {
-      std::shared_ptr<const nlohmann::json> content;
+      Prepared content;
       if (job->case_content) {
-        content = std::make_shared<const nlohmann::json>(std::move(*job->case_content));
+        content = evaluator->prepare(std::move(*job->case_content));
         cases[job->case_hash] = content;
         job->case_content.reset();
       } else if (auto it = cases.find(job->case_hash); it != cases.end()) {

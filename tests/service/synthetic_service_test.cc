@@ -46,6 +46,38 @@ TEST(SyntheticJobs, EvaluatorDispatchesOnTheCase) {
   EXPECT_THROW(evaluator->check(synthetic_case("quadratic", 0.0), {1.0}), InputError);
 }
 
+// A worker prepares each case once (parsed, its vehicle loaded) and evaluates every job of it
+// on the prepared case: the outcome must be the one of the case as sent, whatever the job.
+TEST(SyntheticJobs, PreparedCaseGivesTheSameOutcomesAsTheCaseItself) {
+  const auto evaluator = evaluation::make_job_evaluator();
+  nlohmann::json unknown_problem = synthetic_case("rosenbrock", 0.0);
+  unknown_problem["synthetic"]["problem"] = "no_such_problem";
+  nlohmann::json with_conditions = synthetic_case("quadratic", 0.0);
+  with_conditions["conditions"] = nlohmann::json::array();
+  const std::vector<nlohmann::json> cases{synthetic_case("rosenbrock", 0.0),
+                                          synthetic_case("quadratic", 0.0), unknown_problem,
+                                          with_conditions};
+  const std::vector<std::vector<double>> sets{
+      paper_coefficients(0.0), paper_coefficients(0.02), {0.0, 0.0, 0.0, 0.0}, {}, {1.0}};
+  int invalid = 0;
+  for (const auto& c : cases) {
+    const auto prepared = evaluator->prepare(c);
+    EXPECT_EQ(prepared->content(), c);
+    for (const auto& a : sets) {
+      const proto::Outcome direct = evaluator->evaluate(c, a);
+      const proto::Outcome via = evaluator->evaluate(*prepared, a);
+      EXPECT_EQ(via.status, direct.status);
+      EXPECT_EQ(via.message, direct.message);
+      EXPECT_EQ(via.qf, direct.qf);  // bit for bit: std::map<std::string, double> ==
+      EXPECT_EQ(via.criteria, direct.criteria);
+      invalid += direct.status == sim::RunStatus::kInvalidInput;
+    }
+  }
+  // The cases and sets above reach both paths: outcomes and refusals.
+  EXPECT_GT(invalid, 0);
+  EXPECT_LT(invalid, static_cast<int>(cases.size() * sets.size()));
+}
+
 TEST(SyntheticJobs, BusyJobSpendsItsCostOnTheCpu) {
   nlohmann::json c = synthetic_case("quadratic", 0.05);
   c["synthetic"]["cost_mode"] = "busy";
