@@ -40,6 +40,12 @@ constexpr int kClientQueue = 1000;
 constexpr std::size_t kMaxWorkers = 10000;
 /// Revoked dispatch tokens remembered.
 constexpr std::size_t kMaxRevoked = 100000;
+/// Group commits start at most this often while results stream in: a result after a quiet
+/// spell is committed in the turn it arrives, but under a stream the results of several
+/// turns share one commit (one WAL write and one fsync) instead of a commit per turn.
+constexpr auto kCommitSpacing = std::chrono::milliseconds(5);
+/// ... unless this many are waiting.
+constexpr std::size_t kMaxCommitGroup = 2000;
 
 std::string job_wire_id(std::int64_t id) { return "j" + std::to_string(id); }
 
@@ -157,10 +163,11 @@ struct Broker::Impl {
     CampaignStore::Completion completion;
   };
   std::vector<Accepted> accepted;
-  LatencyRecord dispatch_latency;  ///< from sendable (queued, a slot free) to sent
-  LatencyRecord queue_wait;        ///< from queued to sent
-  int commit_groups = 0;           ///< groups committed (or about to be), for fault injection
-  int submissions = 0;             ///< submissions written (or about to be), for fault injection
+  LatencyRecord dispatch_latency;   ///< from sendable (queued, a slot free) to sent
+  LatencyRecord queue_wait;         ///< from queued to sent
+  int commit_groups = 0;            ///< groups committed (or about to be), for fault injection
+  Clock::time_point last_commit{};  ///< when the last group commit started
+  int submissions = 0;              ///< submissions written (or about to be), for fault injection
 
   Impl(BrokerOptions o, std::unique_ptr<evaluation::JobEvaluator> e)
       : options(std::move(o)),
@@ -301,10 +308,12 @@ struct Broker::Impl {
   }
 
   /// Group commit: every result accepted since the last call, in one transaction (one
-  /// fsync), committed before any client can see them or the jobs count as done. Called at
-  /// the end of each turn over the worker socket, before requests are answered.
+  /// fsync), committed before any client can see them or the jobs count as done. Called
+  /// after a turn over the worker socket once kCommitSpacing has passed since the last
+  /// commit (commit_when_due), and when the loop ends.
   void commit_results() {
     if (accepted.empty()) return;
+    last_commit = Clock::now();
     if (options.fault_kill_before_commit > 0 &&
         ++commit_groups == options.fault_kill_before_commit) {
       spdlog::warn("coordinator: fault injection: killed with {} result(s) received, uncommitted",
@@ -663,7 +672,15 @@ struct Broker::Impl {
   /// one socket must not starve the other, heartbeats or dispatch.
   void read_worker_messages() {
     read_worker_turn();
-    commit_results();
+    commit_when_due();
+  }
+
+  /// When the waiting results are to be committed (kCommitSpacing after the last commit).
+  Clock::time_point commit_due() const { return last_commit + kCommitSpacing; }
+
+  void commit_when_due() {
+    if (accepted.empty()) return;
+    if (accepted.size() >= kMaxCommitGroup || Clock::now() >= commit_due()) commit_results();
   }
 
   void read_worker_turn() {
@@ -896,9 +913,11 @@ void Broker::run(const std::atomic<bool>& stop) {
   const auto dispatch_from =
       Clock::now() + (b.queued_ids.empty() ? Clock::duration::zero() : b.liveness_limit());
   while (!stop) {
-    const auto wait =
-        std::max(Clock::duration::zero(),
-                 (b.publisher ? std::min(next_beat, next_snapshot) : next_beat) - Clock::now());
+    auto wake_at = b.publisher ? std::min(next_beat, next_snapshot) : next_beat;
+    if (!b.accepted.empty()) wake_at = std::min(wake_at, b.commit_due());
+    // Rounded up: a poll that returns before the commit is due would only spin.
+    const auto wait = std::chrono::ceil<std::chrono::milliseconds>(
+        std::max(Clock::duration::zero(), wake_at - Clock::now()));
     std::vector<zmq::pollitem_t> items = {{b.workers_socket.handle(), 0, ZMQ_POLLIN, 0},
                                           {b.api_socket.handle(), 0, ZMQ_POLLIN, 0}};
     if (zap) {
@@ -907,7 +926,7 @@ void Broker::run(const std::atomic<bool>& stop) {
       items.push_back({api_monitor->socket().handle(), 0, ZMQ_POLLIN, 0});
     }
     try {
-      zmq::poll(items, std::chrono::duration_cast<std::chrono::milliseconds>(wait));
+      zmq::poll(items, wait);
     } catch (const zmq::error_t& e) {
       if (e.num() != EINTR) throw;
       continue;
@@ -928,6 +947,7 @@ void Broker::run(const std::atomic<bool>& stop) {
       silent = b.silent_workers();
     }
     for (const auto& routing : silent) b.lose_worker(routing, "no heartbeat");
+    b.commit_when_due();
     b.expire_jobs();
     const auto now = Clock::now();
     if (now >= dispatch_from) b.dispatch();
@@ -946,6 +966,7 @@ void Broker::run(const std::atomic<bool>& stop) {
       next_beat = now + interval;
     }
   }
+  b.commit_results();  // what was accepted is stored before the process ends
   spdlog::info("coordinator: stopping with {} job(s) queued and {} running", b.queued_ids.size(),
                b.running.size());
 }
