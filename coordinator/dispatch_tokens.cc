@@ -41,11 +41,16 @@ std::string DispatchTokens::mac_hex(std::string_view nonce_hex, std::string_view
   return proto::hex(std::string_view(reinterpret_cast<const char*>(mac), sizeof mac));
 }
 
-std::string DispatchTokens::issue(std::string_view job_id) const {
-  unsigned char nonce[kNonceBytes];
-  randombytes_buf(nonce, sizeof nonce);
+std::string DispatchTokens::issue(std::string_view job_id) {
+  static_assert(std::tuple_size_v<decltype(pool_)> % kNonceBytes == 0);
+  if (pool_used_ + kNonceBytes > pool_.size()) {
+    randombytes_buf(pool_.data(), pool_.size());
+    pool_used_ = 0;
+  }
+  const unsigned char* nonce = pool_.data() + pool_used_;
+  pool_used_ += kNonceBytes;
   const std::string nonce_hex =
-      proto::hex(std::string_view(reinterpret_cast<const char*>(nonce), sizeof nonce));
+      proto::hex(std::string_view(reinterpret_cast<const char*>(nonce), kNonceBytes));
   return nonce_hex + mac_hex(nonce_hex, job_id);
 }
 

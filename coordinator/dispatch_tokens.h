@@ -1,5 +1,7 @@
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -16,7 +18,7 @@ class DispatchTokens {
   explicit DispatchTokens(const std::string& secret_hex);
 
   /// A new token for one dispatch of `job_id` (proto::kTokenLength hex digits).
-  std::string issue(std::string_view job_id) const;
+  std::string issue(std::string_view job_id);
 
   /// True when `token` was issued by this secret for `job_id`.
   bool genuine(std::string_view job_id, std::string_view token) const;
@@ -24,6 +26,10 @@ class DispatchTokens {
  private:
   std::string mac_hex(std::string_view nonce_hex, std::string_view job_id) const;
   unsigned char key_[32];
+  /// Random bytes for the nonces, drawn from the system's CSPRNG 4 KiB at a time rather than
+  /// one system call per dispatch; each byte is used once.
+  std::array<unsigned char, 4096> pool_{};
+  std::size_t pool_used_ = sizeof pool_;
 };
 
 }  // namespace tcopt::coordinator
