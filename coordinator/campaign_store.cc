@@ -221,14 +221,17 @@ struct CampaignStore::Impl {
     newly_done.clear();
   }
 
+  /// Prepared once (a submission asks once per coefficient set).
   std::optional<std::int64_t> cached_result(const std::string& hash, const std::string& key) {
-    Statement q(db,
-                "SELECT id FROM results WHERE case_hash = ?1 AND coefficients = ?2 AND "
-                "model_version = ?3 AND status NOT IN ('worker_failed', 'timeout') "
-                "ORDER BY id LIMIT 1");
+    Statement& q = cached(
+        "SELECT id FROM results WHERE case_hash = ?1 AND coefficients = ?2 AND "
+        "model_version = ?3 AND status NOT IN ('worker_failed', 'timeout') "
+        "ORDER BY id LIMIT 1");
     q.bind(1, hash).bind(2, key).bind(3, model_version);
-    if (q.step()) return q.integer(0);
-    return std::nullopt;
+    std::optional<std::int64_t> id;
+    if (q.step()) id = q.integer(0);
+    q.reset();
+    return id;
   }
 };
 
