@@ -5,7 +5,9 @@ workers cost no CPU and the figures are the service's own).
 
 First a zero-cost throughput run: a fresh coordinator, 4 workers of 2 threads, one
 submission of 20,000 jobs that cost nothing, so what limits it is the service itself
-(results/s, coordinator CPU per job, results per group commit).
+(results/s from the submission to the client's last page, the sustained results/s from 10 to
+90 % of the results committed, coordinator CPU per job over the whole run including the
+submission, results per group commit).
 
 Then for each W, on a fresh coordinator (own store) and W `tcopt worker` processes over
 ipc:// sockets each time:
@@ -28,6 +30,7 @@ import resource
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -117,13 +120,42 @@ def service_figures(service, jobs, wall, cpu, status0, status1):
                 queue_wait_p99_s=status1["queue_wait_p99_us"] * 1e-6)
 
 
-def sweep(service, jobs, cost_s, d, tag):
+class CommitSampler:
+    """Samples the coordinator's committed count 4 times a second during a run, for the
+    sustained rate: results/s between 10 % and 90 % of the run's results (without the
+    submission before and the client's last pages after)."""
+
+    def __init__(self, service, committed0):
+        self.service, self.committed0, self.samples = service, committed0, []
+        self.stopped = threading.Event()
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def run(self):
+        while not self.stopped.wait(0.25):
+            try:
+                n = self.service.status()["committed"] - self.committed0
+            except (subprocess.CalledProcessError, json.JSONDecodeError, KeyError):
+                continue
+            self.samples.append((time.monotonic(), n))
+
+    def rate(self, jobs):
+        self.stopped.set()
+        self.thread.join()
+        inside = [(t, n) for t, n in self.samples if 0.1 * jobs <= n <= 0.9 * jobs]
+        if len(inside) < 2 or inside[-1][0] <= inside[0][0]:
+            return None
+        return (inside[-1][1] - inside[0][1]) / (inside[-1][0] - inside[0][0])
+
+
+def sweep(service, jobs, cost_s, d, tag, sample=False):
     """One submission of `jobs` distinct synthetic jobs, waited for with `tcopt results`."""
     tcopt = service.tcopt
     case_path = os.path.join(d, f"{tag}.json")
     with open(case_path, "w") as f:
         json.dump(synthetic_case(cost_s, tag), f)
     status0 = service.status()
+    sampler = CommitSampler(service, status0["committed"]) if sample else None
     cpu0 = service.cpu_s()
     t0 = time.monotonic()
     sub = tcopt_json(tcopt, "submit", case_path, "--grid",
@@ -134,6 +166,7 @@ def sweep(service, jobs, cost_s, d, tag):
                    stdout=subprocess.DEVNULL)
     wall = time.monotonic() - t0
     cpu = service.cpu_s() - cpu0
+    sustained = sampler.rate(jobs) if sampler else None
     status1 = service.status()
     with open(results_path) as f:
         results = json.load(f)
@@ -142,6 +175,8 @@ def sweep(service, jobs, cost_s, d, tag):
         raise RuntimeError(f"sweep returned {len(rows)} of {jobs} results")
     busy = sum(r["evaluate_s"] for r in rows) / (service.w * wall)
     row = dict(jobs=jobs, wall_s=wall, jobs_per_s=jobs / wall, busy=busy)
+    if sampler:
+        row["sustained_results_per_s"] = sustained
     row.update(service_figures(service, jobs, wall, cpu, status0, status1))
     return row
 
@@ -199,7 +234,7 @@ def run_throughput(tcopt, w, threads, prefetch, jobs, tmp):
     d = os.path.join(tmp, "throughput")
     service = Service(tcopt, w, d, threads, prefetch)
     try:
-        row = sweep(service, jobs, 0.0, d, "throughput")
+        row = sweep(service, jobs, 0.0, d, "throughput", sample=True)
     finally:
         service.close()
     row.update(W=w, threads=threads, prefetch=prefetch)
@@ -244,8 +279,12 @@ def main(argv):
             row = run_throughput(args.tcopt, args.throughput_workers, args.throughput_threads,
                                  args.throughput_prefetch, args.throughput_jobs, tmp)
             print(json.dumps(row), flush=True)
+            sustained = row["sustained_results_per_s"]
             print(f"zero-cost throughput: {row['jobs']} jobs on {row['W']} workers x "
-                  f"{row['threads']} threads: {row['jobs_per_s']:.0f} results/s, coordinator "
+                  f"{row['threads']} threads: {row['jobs_per_s']:.0f} results/s (submission "
+                  f"to the last page; sustained "
+                  f"{'?' if sustained is None else format(sustained, '.0f')} results/s "
+                  f"from 10 to 90 % committed), coordinator "
                   f"{row['coordinator_cpu_us_per_job']:.1f} us CPU per job, "
                   f"{row['results_per_commit']:.1f} results per commit, dispatch p50/p99 "
                   f"{row['dispatch_p50_us']}/{row['dispatch_p99_us']} us", flush=True)
