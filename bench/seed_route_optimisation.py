@@ -8,7 +8,10 @@ the issue's goal: parallel_powell on 2 workers against Powell on 1 worker (wall-
 QF7), all measured in the same run.
 
 Each configuration is a real `tcopt optimise` run through the embedded service with a fresh
-store (no reuse), repeated --repeats times; the median wall time is reported. The budget is
+store (no reuse), repeated --repeats times; the median wall time is reported. Each run's line
+also says, from its store, how many batches it sent (the initial point's included), the sum
+of every batch's slowest simulation (what a run waits for when a batch's simulations run
+side by side: its wall time's floor on enough workers) and its longest single simulation. The budget is
 --evaluations simulations for Powell (the seed's i_lim is 100) and a population of
 --population for --generations generations (+1 initial) for pso.
 
@@ -19,6 +22,7 @@ store (no reuse), repeated --repeats times; the median wall time is reported. Th
 import argparse
 import json
 import os
+import sqlite3
 import statistics
 import subprocess
 import sys
@@ -29,13 +33,37 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def run(tcopt, case, workers, out):
+    store = out + "-store"
     started = time.monotonic()
-    subprocess.run([tcopt, "optimise", case, "--workers", str(workers), "--no-plot",
-                    "--no-record", "--out", out], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([tcopt, "optimise", case, "--workers", str(workers), "--store", store,
+                    "--no-plot", "--no-record", "--out", out], check=True,
+                   stdout=subprocess.DEVNULL)
     wall = time.monotonic() - started
     with open(os.path.join(out, "optimum.json")) as f:
         optimum = json.load(f)
-    return wall, optimum
+    return wall, optimum, batch_costs(store)
+
+
+def batch_costs(store):
+    """Per batch (one campaign of the run's fresh store: the optimiser's batches, the
+    initial point first) the evaluation seconds of its slowest simulation and of all."""
+    db = sqlite3.connect(os.path.join(store, "campaign.sqlite"))
+    try:
+        return db.execute(
+            "SELECT MAX(r.evaluate_s), SUM(r.evaluate_s) FROM jobs j JOIN results r "
+            "ON r.id = j.result GROUP BY j.campaign ORDER BY j.campaign").fetchall()
+    finally:
+        db.close()
+
+
+def describe_batches(costs):
+    """Batches, the sum of each batch's slowest simulation (what the run waits for when
+    every batch's simulations run side by side) and the slowest single simulation."""
+    slowest = [c[0] for c in costs]
+    total = sum(c[1] for c in costs)
+    return (f"{len(costs)} batches, slowest simulation per batch summed {sum(slowest):.1f} s "
+            f"of {total:.1f} s evaluated, longest simulation {max(slowest):.1f} s "
+            f"({100 * max(slowest) / total:.0f} %)")
 
 
 def main(argv):
@@ -84,14 +112,15 @@ def main(argv):
                 walls = []
                 for r in range(args.repeats):
                     out = os.path.join(tmp, f"{method}-{workers}-{r}")
-                    wall, optimum = run(args.tcopt, case_path, workers, out)
+                    wall, optimum, costs = run(args.tcopt, case_path, workers, out)
                     walls.append(wall)
                     print(f"  {method} {workers} worker(s) run {r + 1}: {wall:.1f} s, "
                           f"{optimum['evaluations']} evaluations, QF7 "
                           f"{optimum['initial']['objectives'][0]:.6g} -> "
                           f"{optimum['optimum']['objectives'][0]:.6g} "
                           f"({optimum['termination']}), busy "
-                          f"{optimum['service']['busy_fraction']:.3f}", flush=True)
+                          f"{optimum['service']['busy_fraction']:.3f}; "
+                          f"{describe_batches(costs)}", flush=True)
                 results[(method, workers)] = (statistics.median(walls), optimum)
 
     print("\nmethod  workers  evaluations  wall_s  s_per_evaluation  QF7_initial  QF7_best  "
