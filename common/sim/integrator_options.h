@@ -30,8 +30,11 @@ struct IntegratorOptions {
   /// Far below any time scale of the vehicle-track model. Must be in [0, 1e-3].
   double min_step_s = 1e-12;
   /// Highest order of the BDF method, CVODE's full range by default. Must be in [1, 5].
-  /// The vehicle-track simulation sets 2 (SimulationSettings, the reason there).
+  /// The vehicle-track simulation sets 3 (SimulationSettings, the reason there).
   int max_order = 5;
+  /// CVODE's BDF stability-limit detection (CVodeSetStabLimDet): lowers the order when the
+  /// step is held back by the stability of orders 3-5 rather than by accuracy.
+  bool stability_limit_detection = false;
 
   /// Throws InputError naming the field (prefixed by `path`, e.g. "case.solver"), its value
   /// and the allowed range.

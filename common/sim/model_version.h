@@ -13,6 +13,8 @@ namespace tcopt::sim {
 //                  default solver tolerances rtol 1e-5, atol 1e-7 (were 1e-4, 1e-6)
 //   vehicle-sim-4  BDF order at most 2 (was 5); QF samples skip grid points inside one long
 //                  internal step (within 0.08 % of vehicle-sim-3, tests/data/accuracy-guard)
-inline constexpr const char* kModelVersion = "vehicle-sim-4";
+//   vehicle-sim-5  BDF order at most 3 with CVODE's stability-limit detection (order 2 was
+//                  slow on rough curves); the samples of vehicle-sim-4 (within 0.04 %)
+inline constexpr const char* kModelVersion = "vehicle-sim-5";
 
 }  // namespace tcopt::sim

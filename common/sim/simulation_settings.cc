@@ -67,6 +67,8 @@ SimulationSettings parse_simulation_settings(const nlohmann::json& json, const s
                      "is " + std::to_string(max_order) + "; it must be in [1, 5]");
   }
   s.solver.max_order = static_cast<int>(max_order);
+  s.solver.stability_limit_detection =
+      r.boolean_or("stability_limit_detection", s.solver.stability_limit_detection);
   s.output_step_m = r.number_or("output_step_m", s.output_step_m);
   s.sample_step_m = r.number_or("sample_step_m", s.sample_step_m);
   s.start_m = r.number_or("start_m", s.start_m);

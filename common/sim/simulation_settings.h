@@ -36,17 +36,19 @@ struct SimulationSettings {
   /// route's QF7 by 0.8 % (the car body's small accelerations are integrated from velocities
   /// known only to that tolerance), with 1e-7 by 0.02 % at about the same cost
   /// (docs/model.md Sec. 9).
-  /// The BDF order is limited to 2, which is A-stable: orders 3-5 are unstable near the
-  /// imaginary axis, where the wheel/rail contact's lightly damped high-frequency modes lie,
-  /// so at those orders CVODE kept shrinking its step (the seed route: 6 234 steps at orders
-  /// up to 5, 3 596 at most 2, the QFs within 0.04 % and less sensitive to last-bit changes;
-  /// docs/model.md Sec. 9, "Order of the method").
+  /// The BDF order is limited to 3 with CVODE's stability-limit detection: orders 3-5 are
+  /// unstable near the imaginary axis, where the wheel/rail contact's lightly damped fast
+  /// modes lie, so with orders up to 5 CVODE kept shrinking its step (the seed route 6 234
+  /// steps, 4 208 now, the QFs within 0.04 % and less sensitive to last-bit changes); order 2
+  /// alone (A-stable) was as good on smooth runs but took 2.3 times the steps on a rough curve
+  /// whose wheelsets oscillate (docs/model.md Sec. 9, "Order of the method").
   IntegratorOptions solver{.relative_tolerance = 1e-5,
                            .absolute_tolerance = 1e-7,
                            .max_step_s = 0.0,
                            .max_steps = 2'000'000,
                            .wall_clock_limit_s = 60.0,
-                           .max_order = 2};
+                           .max_order = 3,
+                           .stability_limit_detection = true};
   /// Distance between rows of the history, m. Must be a positive multiple of sample_step_m
   /// (within rounding).
   double output_step_m = 0.5;
@@ -76,7 +78,7 @@ struct SimulationSettings {
 
 /// Reads the "simulation" object of a case (every key optional; unknown keys rejected).
 /// Keys: relative_tolerance, absolute_tolerance, max_step_s, max_steps, wall_clock_limit_s,
-/// max_order,
+/// max_order, stability_limit_detection,
 /// output_step_m, sample_step_m, start_m, end_m, qf_window_begin_m, qf_window_end_m,
 /// qf_penalty, initial_lateral_offset_m, nadal_limit, nadal_window_m, lift_off_distance_m,
 /// lateral_limit_m, fastsim_strips, fastsim_elements_per_strip.

@@ -118,6 +118,16 @@ TEST(SimulateCommand, RefusesARunBeyondTheRouteOrAnAbsurdLimit) {
   EXPECT_NE(forever.output.find("simulation.wall_clock_limit_s"), std::string::npos)
       << forever.output;
   EXPECT_NE(forever.output.find("86400"), std::string::npos) << forever.output;
+  for (const long long order : {0LL, 6LL, 4294967298LL}) {  // the last wraps to 2 as an int
+    const auto bad_order = refused({{"max_order", order}, {"end_m", 10.0}});
+    EXPECT_EQ(bad_order.exit_code, 2) << bad_order.output;
+    EXPECT_NE(bad_order.output.find("simulation.max_order"), std::string::npos) << bad_order.output;
+    EXPECT_NE(bad_order.output.find("[1, 5]"), std::string::npos) << bad_order.output;
+  }
+  const auto not_a_flag = refused({{"stability_limit_detection", 1}, {"end_m", 10.0}});
+  EXPECT_EQ(not_a_flag.exit_code, 2) << not_a_flag.output;
+  EXPECT_NE(not_a_flag.output.find("simulation.stability_limit_detection"), std::string::npos)
+      << not_a_flag.output;
 }
 
 }  // namespace
