@@ -29,6 +29,7 @@ struct CoordinatorCommandOptions {
   std::string store;  // campaign store directory
   std::string keys;   // CURVE key directory (empty: plain)
   std::string log_level = "info";
+  long exit_with_parent = 0;    // pid of the command that embeds this process (0: none)
   std::string http;             // dashboard HOST:PORT (empty: none)
   std::string http_token_file;  // file holding the dashboard's token
 };
@@ -39,6 +40,7 @@ int run_coordinator(const CoordinatorCommandOptions& o) {
   options.store_directory = o.store;
   if (!o.keys.empty()) options.keys = transport::load_server_keys(o.keys);
   const auto& stop = install_stop_signals();
+  stop_when_parent_exits(o.exit_with_parent);
   std::unique_ptr<coordinator::dashboard::DashboardServer> dashboard;
   if (!o.http.empty()) {
     coordinator::dashboard::DashboardOptions d;
@@ -99,6 +101,11 @@ void register_coordinator_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--http-token-file", options->http_token_file,
                   "file holding the token the dashboard's /api/ requires (at least 16 "
                   "characters)");
+  // Hidden: set by the embedded service (coordinator/local_service.cc).
+  cmd->add_option("--exit-with-parent", options->exit_with_parent,
+                  "stop when the process with this pid is no longer the parent")
+      ->check(CLI::PositiveNumber)
+      ->group("");
   cmd->add_option("--log-level", options->log_level, "trace, debug, info, warn, error, off")
       ->capture_default_str();
   cmd->callback([options, &exit_code] { exit_code = run_coordinator(*options); });

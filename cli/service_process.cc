@@ -3,7 +3,11 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <csignal>
+#include <thread>
 
 #include "common/util/input_error.h"
 
@@ -20,6 +24,17 @@ const std::atomic<bool>& install_stop_signals() {
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
   return stop_requested;
+}
+
+void stop_when_parent_exits(long parent_pid) {
+  if (parent_pid == 0) return;
+  std::thread([parent_pid] {
+    while (static_cast<long>(getppid()) == parent_pid) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    spdlog::warn("the process that started this one ({}) is gone: stopping", parent_pid);
+    stop_requested = true;
+  }).detach();
 }
 
 void setup_logging(const std::string& level) {

@@ -10,6 +10,7 @@ struct WorkerCommandOptions {
   worker::WorkerOptions worker;
   std::string keys;  // CURVE key directory (empty: plain)
   std::string log_level = "info";
+  long exit_with_parent = 0;  // pid of the command that embeds this process (0: none)
 };
 
 int run_worker(const WorkerCommandOptions& o) {
@@ -17,6 +18,7 @@ int run_worker(const WorkerCommandOptions& o) {
   worker::WorkerOptions options = o.worker;
   if (!o.keys.empty()) options.keys = transport::load_worker_keys(o.keys);
   const auto& stop = install_stop_signals();
+  stop_when_parent_exits(o.exit_with_parent);
   worker::Worker w(options, evaluation::make_job_evaluator());
   return w.run(stop);
 }
@@ -41,6 +43,11 @@ void register_worker_command(CLI::App& app, int& exit_code) {
                   "silent heartbeat intervals before announcing itself again")
       ->capture_default_str();
   cmd->add_option("--id", options->worker.worker_id, "identity on the wire (default w-HOST-PID)");
+  // Hidden: set by the embedded service (coordinator/local_service.cc).
+  cmd->add_option("--exit-with-parent", options->exit_with_parent,
+                  "stop when the process with this pid is no longer the parent")
+      ->check(CLI::PositiveNumber)
+      ->group("");
   cmd->add_option("--log-level", options->log_level, "trace, debug, info, warn, error, off")
       ->capture_default_str();
   cmd->callback([options, &exit_code] { exit_code = run_worker(*options); });

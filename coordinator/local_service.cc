@@ -1,5 +1,7 @@
 #include "coordinator/local_service.h"
 
+#include <unistd.h>
+
 #include <spdlog/spdlog.h>
 #include <stdlib.h>
 
@@ -43,9 +45,21 @@ LocalService::LocalService(LocalServiceOptions o) {
   }
   const std::string worker_endpoint = "ipc://" + (run_directory_ / "workers.sock").string();
   api_endpoint_ = "ipc://" + (run_directory_ / "api.sock").string();
-  std::vector<std::string> coordinator_args{
-      binary,        "coordinator", "--bind",       worker_endpoint, "--api",
-      api_endpoint_, "--store",     store.string(), "--log-level",   o.log_level};
+  // The children stop when this process is gone, however it ended (a SIGKILL leaves no
+  // destructor to stop them).
+  const std::string parent = std::to_string(getpid());
+  std::vector<std::string> coordinator_args{binary,
+                                            "coordinator",
+                                            "--bind",
+                                            worker_endpoint,
+                                            "--api",
+                                            api_endpoint_,
+                                            "--store",
+                                            store.string(),
+                                            "--log-level",
+                                            o.log_level,
+                                            "--exit-with-parent",
+                                            parent};
   if (!o.http.empty()) {
     coordinator_args.push_back("--http");
     coordinator_args.push_back(o.http);
@@ -54,7 +68,8 @@ LocalService::LocalService(LocalServiceOptions o) {
   for (int i = 0; i < o.workers; ++i) {
     workers_.emplace_back(
         std::vector<std::string>{binary, "worker", "--connect", worker_endpoint, "--threads",
-                                 std::to_string(o.threads_per_worker), "--log-level", o.log_level});
+                                 std::to_string(o.threads_per_worker), "--log-level", o.log_level,
+                                 "--exit-with-parent", parent});
   }
   // Ready when the coordinator answers and every worker has joined.
   ServiceClient client(api_endpoint_, {}, 1.0);
