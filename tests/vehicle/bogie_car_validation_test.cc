@@ -33,12 +33,10 @@ struct BogieFixture {
 ModelOutputs equilibrium_outputs(const BogieFixture& f, const RouteGeometry& route, double v) {
   ModelOptions options;
   options.speed_mps = v;
-  VehicleTrackModel model(f.vehicle, f.track, *f.contact, route, options);
-  const std::vector<double> y = model.equilibrium_state();
-  std::vector<double> ydot(y.size());
-  ModelOutputs out;
-  EXPECT_TRUE(model.evaluate(0.0, y.data(), ydot.data(), &out));
-  return out;
+  const testing::AtEquilibrium e =
+      testing::at_equilibrium(f.vehicle, f.track, *f.contact, route, options);
+  EXPECT_TRUE(e.evaluated);
+  return e.outputs;
 }
 
 TEST(BogieCar, StaticWheelLoadsAreAnEighthOfTheWeight) {

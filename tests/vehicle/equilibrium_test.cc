@@ -27,11 +27,12 @@ Loads loads_at_equilibrium(const ModelFixture& f, const RouteGeometry& route, do
   ModelOptions options;
   options.speed_mps = speed_mps;
   options.gravity_mps2 = gravity_mps2;
-  VehicleTrackModel model(f.vehicle, f.track, *f.contact, route, options);
-  const std::vector<double> y = model.equilibrium_state();
-  std::vector<double> ydot(y.size());
-  ModelOutputs out;
-  EXPECT_TRUE(model.evaluate(0.0, y.data(), ydot.data(), &out));
+  const testing::AtEquilibrium e =
+      testing::at_equilibrium(f.vehicle, f.track, *f.contact, route, options);
+  EXPECT_TRUE(e.evaluated);
+  const std::vector<double>& y = e.state;
+  const std::vector<double>& ydot = e.derivative;
+  const ModelOutputs& out = e.outputs;
   // A static equilibrium: every acceleration vanishes.
   for (std::size_t i = st.positions(); i < st.size(); ++i) EXPECT_NEAR(ydot[i], 0.0, 1e-6);
   Loads loads;

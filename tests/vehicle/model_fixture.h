@@ -3,12 +3,14 @@
 // contact geometry and routes built by the track geometry.
 
 #include <memory>
+#include <vector>
 
 #include "common/sim/simulation.h"
 #include "common/track/route.h"
 #include "common/vehicle/track_parameters.h"
 #include "common/vehicle/track_route_geometry.h"
 #include "common/vehicle/vehicle_topology.h"
+#include "common/vehicle/vehicle_track_model.h"
 #include "tests/support/run_command.h"
 
 namespace tcopt::vehicle::testing {
@@ -25,6 +27,27 @@ struct ModelFixture {
            kGravity;
   }
 };
+
+/// A model's static equilibrium and what the model gives there.
+struct AtEquilibrium {
+  std::vector<double> state;
+  std::vector<double> derivative;  ///< d(state)/dt at the equilibrium (zero accelerations)
+  ModelOutputs outputs;
+  bool evaluated = false;  ///< the model could be evaluated at the state
+};
+
+/// Builds the model of `vehicle` on `route` with `options`, solves its static equilibrium and
+/// evaluates the model there.
+inline AtEquilibrium at_equilibrium(const VehicleTopology& vehicle, const TrackParameters& track,
+                                    const contact::WheelRailGeometry& contact,
+                                    const RouteGeometry& route, const ModelOptions& options) {
+  const VehicleTrackModel model(vehicle, track, contact, route, options);
+  AtEquilibrium e;
+  e.state = model.equilibrium_state();
+  e.derivative.resize(e.state.size());
+  e.evaluated = model.evaluate(0.0, e.state.data(), e.derivative.data(), &e.outputs);
+  return e;
+}
 
 /// A straight of `length_m`.
 inline track::Route straight_route(double length_m) {

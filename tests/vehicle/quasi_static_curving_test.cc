@@ -49,11 +49,10 @@ TEST(QuasiStaticCurving, TwoAxleCarBodyAccelerometerMatchesTheLinearReference) {
   for (const double v : {35.0, 45.0}) {
     ModelOptions options;
     options.speed_mps = v;
-    VehicleTrackModel model(f.vehicle, f.track, *f.contact, geometry, options);
-    const std::vector<double> y = model.equilibrium_state();
-    std::vector<double> ydot(y.size());
-    ModelOutputs out;
-    ASSERT_TRUE(model.evaluate(0.0, y.data(), ydot.data(), &out));
+    const testing::AtEquilibrium e =
+        testing::at_equilibrium(f.vehicle, f.track, *f.contact, geometry, options);
+    ASSERT_TRUE(e.evaluated);
+    const ModelOutputs& out = e.outputs;
     const QuasiStatic r = reference_curving("cases/vehicles/two-axle-freight-car.json", v);
     std::printf(
         "two-axle car, %.0f m/s: a %.4f, reference roll %.5f rad, expected %.4f, model %.4f "
