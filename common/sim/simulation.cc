@@ -208,11 +208,14 @@ RunResult run_simulation(const RunInputs& in,
     const double s = std::min(start + k * set.sample_step_m, end);
     if (k > 0) {
       const AdvanceResult step = integrator.advance_to((s - start) / in.speed_mps);
-      result.statistics = integrator.statistics();
-      if (step.status != RunStatus::kOk) return finish(step.status, step.message);
+      if (step.status != RunStatus::kOk) {
+        result.statistics = integrator.statistics();
+        return finish(step.status, step.message);
+      }
     }
     const std::span<const double> y = integrator.state();
     if (!model.evaluate(integrator.time(), y.data(), ydot.data(), &outputs)) {
+      result.statistics = integrator.statistics();
       return finish(RunStatus::kSolverFailed,
                     "state cannot be evaluated at s = " + std::to_string(s) + " m");
     }
@@ -234,8 +237,10 @@ RunResult run_simulation(const RunInputs& in,
     }
     const std::string derailed =
         watch.check(y.data(), outputs, std::max<long long>(1, k - previous));
-    if (!derailed.empty())
+    if (!derailed.empty()) {
+      result.statistics = integrator.statistics();
       return finish(RunStatus::kDerailed, derailed + " at s = " + std::to_string(s) + " m");
+    }
     if (k == samples) break;
     previous = k;
     k = std::min(
