@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "coordinator/progress_line.h"
+#include "coordinator/remaining_work_ranking.h"
 
 namespace tcopt::cli {
 
@@ -25,6 +26,11 @@ void run_concurrently(const std::vector<ConcurrentOptimisation>& items,
     for (const ConcurrentOptimisation& item : items)
       budget += item.prepared->spec.settings.max_evaluations;
   }
+  // The run with the most work left gets the workers first (coordinator/remaining_work_ranking.h).
+  std::vector<int> budgets;
+  for (const ConcurrentOptimisation& item : items)
+    budgets.push_back(item.prepared->spec.settings.max_evaluations);
+  coordinator::RemainingWorkRanking ranking(budgets);
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   auto run_next = [&] {
@@ -32,13 +38,15 @@ void run_concurrently(const std::vector<ConcurrentOptimisation>& items,
       ConcurrentOutcome outcome;
       std::ostringstream text;
       OptimisationRunOptions run = items[k].run;
-      if (shared_line) {
-        run.progress_line = false;
-        run.on_evaluation = [&] {
-          std::lock_guard lock(line_mutex);
-          shared_line->update(++evaluations, budget);
-        };
-      }
+      if (shared_line) run.progress_line = false;
+      run.on_evaluation = [&, k](int done, double evaluate_s) {
+        ranking.update(k, done, evaluate_s);
+        if (!shared_line) return;
+        std::lock_guard lock(line_mutex);
+        shared_line->update(++evaluations, budget);
+      };
+      run.priority = [&, k] { return ranking.priority(k); };
+      ranking.start(k);
       try {
         outcome.summary = run_optimisation(*items[k].prepared, session, run, text);
         outcome.status = outcome.summary.termination;
@@ -47,6 +55,7 @@ void run_concurrently(const std::vector<ConcurrentOptimisation>& items,
         outcome.status = std::string("error: ") + e.what();
         text << "  " << outcome.status << '\n';
       }
+      ranking.finish(k);
       outcome.text = text.str();
       std::lock_guard lock(mutex);
       on_done(k, std::move(outcome));

@@ -131,6 +131,7 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
   so.api_endpoint = session.endpoint;
   so.keys = session.keys;
   so.batch_timeout_s = o.batch_timeout_s;
+  so.priority = o.priority;
   // The worker takes every A'_i of the case's polynomial, highest order first (the order of
   // its terms), never the optimiser's free variables. Separate curves of several
   // transitions are written into the case instead, one campaign per point.
@@ -214,7 +215,7 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
     progress.add(static_cast<std::int64_t>(e.evaluation), e.objectives.front(),
                  !e.failed && e.max_violation <= p.spec.settings.penalty.feasibility_tolerance,
                  e.coefficients);
-    if (o.on_evaluation) o.on_evaluation();
+    if (o.on_evaluation) o.on_evaluation(static_cast<int>(e.evaluation), evaluate_seconds());
   });
   out << "optimise: " << to_string(p.spec.settings.algorithm) << " on "
       << p.problem.objectives.front().label() << ", at most " << p.spec.settings.max_evaluations

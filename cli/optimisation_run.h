@@ -50,8 +50,11 @@ struct OptimisationRunOptions {
   bool record = true;  // simulate the initial and optimum curves into DIR/initial, DIR/optimum
   double shape_step_m = 0.5;  // spacing of the samples in DIR/shapes.csv, m, > 0
   bool progress_line = true;  // the terminal progress line (off when runs share a terminal)
-  // Called after each evaluation, from the run's thread (runs side by side share one line).
-  std::function<void()> on_evaluation;
+  // Called after each evaluation, from the run's thread, with the evaluations so far and the
+  // worker seconds they took (runs side by side share one line and are ranked by it).
+  std::function<void(int evaluations, double evaluate_s)> on_evaluation;
+  // The priority of each submission (coordinator::ServiceEvaluatorOptions::priority).
+  std::function<int()> priority;
 };
 
 /// What a finished optimisation reports (also written to DIR/optimum.json).

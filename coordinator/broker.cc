@@ -766,6 +766,7 @@ struct Broker::Impl {
       }
       for (auto& job : created.queued) {
         job.submitter = "client " + client;
+        job.priority = submit->priority;
         enqueue(std::move(job), false);
       }
       return proto::SubmitReply{created.campaign, created.jobs, created.from_store,

@@ -28,6 +28,8 @@ struct QueuedJob {
   std::chrono::steady_clock::time_point queued_at{};
   /// Who submitted it (the client connection), for the fair queue; empty when restored.
   std::string submitter;
+  /// Its submission's priority (proto::SubmitRequest::priority); 0 when restored.
+  int priority = 0;
 };
 
 /// What a new campaign became.

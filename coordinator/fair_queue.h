@@ -6,22 +6,25 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "coordinator/campaign_store.h"
 
 namespace tcopt::coordinator {
 
-/// The scheduler's queue of jobs waiting for a worker, shared fairly between submitters:
-/// each submitter (a client connection, or the campaign of a job restored from the store) has
-/// its own first-in first-out lane, and the lanes are served in turn, one job each. A sweep
-/// submitted while another client's long campaign is queued starts at the next free slot,
-/// not after that campaign.
+/// The scheduler's queue of jobs waiting for a worker. Jobs of a higher priority
+/// (QueuedJob::priority) go before any of a lower one; jobs of equal priority are shared
+/// fairly between submitters: each submitter (a client connection, or the campaign of a job
+/// restored from the store) has its own first-in first-out lane per priority, and the lanes of
+/// the highest priority that holds jobs are served in turn, one job each. A sweep submitted
+/// while another client's long campaign of the same priority is queued starts at the next
+/// free slot, not after that campaign.
 class FairQueue {
  public:
-  /// Queues `job` at the end of `submitter`'s lane.
+  /// Queues `job` at the end of `submitter`'s lane of its priority.
   void push_back(const std::string& submitter, QueuedJob job);
-  /// Queues `job` (one taken back from a worker) first in `submitter`'s lane; a lane that was
-  /// empty is served next.
+  /// Queues `job` (one taken back from a worker) first in `submitter`'s lane of its priority;
+  /// a lane that was empty is served next among the lanes of that priority.
   void push_front(const std::string& submitter, QueuedJob job);
 
   /// The next job in turn for which `live(id)` holds; jobs that fail it (completed or
@@ -34,8 +37,10 @@ class FairQueue {
   bool empty() const { return turns_.empty(); }
 
  private:
-  std::map<std::string, std::deque<QueuedJob>> lanes_;
-  std::deque<std::string> turns_;  ///< submitters with a non-empty lane, next to serve first
+  using LaneKey = std::pair<int, std::string>;  // priority, submitter
+  std::map<LaneKey, std::deque<QueuedJob>> lanes_;
+  /// Per priority, highest first: the submitters with a non-empty lane, next to serve first.
+  std::map<int, std::deque<std::string>, std::greater<>> turns_;
 };
 
 }  // namespace tcopt::coordinator

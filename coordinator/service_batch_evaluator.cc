@@ -127,6 +127,7 @@ std::vector<std::int64_t> ServiceBatchEvaluator::start_many(
     return BatchEvaluator::start_many(batches);
   proto::SubmitRequest request;
   request.case_content = impl_->case_content;
+  if (impl_->options.priority) request.priority = impl_->options.priority();
   for (const auto& batch : batches) {
     for (const auto& x : batch) {
       request.coefficient_sets.push_back(
@@ -210,6 +211,7 @@ std::vector<Evaluation> ServiceBatchEvaluator::evaluate_as_cases(
     proto::SubmitRequest request;
     request.case_content = impl_->options.to_job_case(x);
     request.coefficient_sets = {{}};
+    if (impl_->options.priority) request.priority = impl_->options.priority();
     campaigns.push_back(impl_->client->submit(request).campaign);
   }
   // The batch as a whole has batch_timeout_s, as a one-campaign batch does.

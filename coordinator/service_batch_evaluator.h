@@ -38,6 +38,9 @@ struct ServiceEvaluatorOptions {
   /// such as separate curves for the transitions of a compound route. The campaigns of a
   /// batch are all submitted before any is awaited, so they run side by side.
   std::function<nlohmann::json(const std::vector<double>&)> to_job_case;
+  /// The priority of each submission (proto::SubmitRequest::priority), asked for as it is
+  /// sent; empty: 0. Only the order in which the service runs jobs depends on it.
+  std::function<int()> priority;
 };
 
 /// The BatchEvaluator the optimisers use: each batch (or each group of batches given to

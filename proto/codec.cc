@@ -66,6 +66,7 @@ json body(const Error& m) { return {{"code", m.code}, {"message", m.message}}; }
 json body(const SubmitRequest& m) {
   json j = {{"case", m.case_content}};
   if (!m.idempotency_key.empty()) j["idempotency_key"] = m.idempotency_key;
+  if (m.priority != 0) j["priority"] = m.priority;
   if (!m.sweep.empty()) {
     j["sweep"] = sweep_json(m.sweep);
   } else {
@@ -491,6 +492,9 @@ Message read_body(std::string_view type, JsonReader& r) {
     m.case_content = r.value("case");
     if (!m.case_content.is_object()) throw InputError(r.field("case"), "must be an object");
     if (r.has("idempotency_key")) m.idempotency_key = read_id(r, "idempotency_key");
+    if (r.has("priority")) {
+      m.priority = static_cast<int>(read_integer(r, "priority", -kMaxPriority, kMaxPriority));
+    }
     const bool has_sets = r.has("coefficient_sets");
     const bool has_sweep = r.has("sweep");
     if (has_sets == has_sweep) {

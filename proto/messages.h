@@ -96,6 +96,9 @@ struct SubmitRequest {
   /// Chosen by the client (an id, 1..64 characters): a submission repeated with the same key
   /// (a retry after a lost reply) returns the campaign the first one created. Empty: none.
   std::string idempotency_key;
+  /// Its jobs are dispatched before any queued job of a lower priority; jobs of equal priority
+  /// share the workers fairly between submitters. In [-kMaxPriority, kMaxPriority], default 0.
+  int priority = 0;
 };
 
 struct SubmitReply {

@@ -37,6 +37,8 @@ inline constexpr std::size_t kMaxResultsPerReply = 1000;
 /// Points in one progress report, and samples of its best shape.
 inline constexpr std::size_t kMaxProgressPoints = 1000;
 inline constexpr std::size_t kMaxShapeSamples = 1000;
+/// A submission's priority lies in [-kMaxPriority, kMaxPriority] (default 0).
+inline constexpr int kMaxPriority = 1000;
 
 /// Message type names ("type" field).
 namespace type {

@@ -129,6 +129,11 @@ TEST(Codec, ClientMessagesRoundTrip) {
   SubmitRequest keyed = s;
   keyed.idempotency_key = "c-0123456789abcdef";
   EXPECT_EQ(round_trip(keyed).idempotency_key, "c-0123456789abcdef");
+  SubmitRequest urgent = s;
+  urgent.priority = -kMaxPriority;
+  EXPECT_EQ(round_trip(urgent).priority, -kMaxPriority);
+  EXPECT_FALSE(json::parse(encode(s)).contains("priority"));  // the default is not sent
+  EXPECT_EQ(round_trip(s).priority, 0);
   EXPECT_EQ(round_trip(SubmitReply{2, 10, 3, case_hash(kCase)}).from_store, 3);
   EXPECT_EQ(round_trip(CancelReply{2, 7}).cancelled, 7);
   EXPECT_EQ(round_trip(Ready{"w1", 2, "m1", "host", 42}).slots, 2);
@@ -199,6 +204,18 @@ TEST(Codec, RejectsBadFieldValuesNamingTheField) {
   json status = json::parse(encode(StatusRequest{1}));
   status["campaign"] = 1.5;
   EXPECT_NE(error_text_of(status).find("campaign"), std::string::npos);
+}
+
+TEST(Codec, SubmitPriorityMustBeAnIntegerInRange) {
+  json s = json::parse(encode(SubmitRequest{kCase, {{1.0}}, {}}));
+  for (const json& bad : {json(kMaxPriority + 1), json(-kMaxPriority - 1), json(1.5), json("1"),
+                          json(1e300), json(nullptr)}) {
+    s["priority"] = bad;
+    EXPECT_NE(error_text_of(s).find("priority"), std::string::npos)
+        << bad << ": " << error_text_of(s);
+  }
+  s["priority"] = kMaxPriority;
+  EXPECT_EQ(std::get<SubmitRequest>(decode(s.dump())).priority, kMaxPriority);
 }
 
 TEST(Codec, SubmitNeedsExactlyOneOfSetsAndSweep) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "coordinator/fair_queue.h"
 #include "tests/service/service_fixture.h"
@@ -15,9 +16,10 @@ using coordinator::QueuedJob;
 using test_support::paper_coefficients;
 using test_support::ServiceUnderTest;
 
-QueuedJob job(std::int64_t id) {
+QueuedJob job(std::int64_t id, int priority = 0) {
   QueuedJob j;
   j.id = id;
+  j.priority = priority;
   return j;
 }
 
@@ -50,6 +52,32 @@ TEST(FairQueue, TakenBackJobsGoFirstAndDeadOnesAreSkipped) {
   EXPECT_FALSE(q.take(11).has_value());
   EXPECT_EQ(drain(q, [](std::int64_t id) { return id != 2; }),
             (std::vector<std::int64_t>{99, 7, 1}));
+  EXPECT_TRUE(q.empty());
+}
+
+TEST(FairQueue, HigherPriorityFirstEqualPrioritiesShareInTurn) {
+  FairQueue q;
+  for (int i = 1; i <= 3; ++i) q.push_back("a", job(i));  // priority 0
+  q.push_back("b", job(11, -1));
+  q.push_back("b", job(12, -1));
+  q.push_back("c", job(21, 5));
+  q.push_back("d", job(31, 5));
+  q.push_back("c", job(22, 5));
+  q.push_back("a", job(41, 5));  // the same submitter at another priority: a lane of its own
+  q.push_front("b", job(13, -1));
+  EXPECT_EQ(drain(q, kAll), (std::vector<std::int64_t>{21, 31, 41, 22, 1, 2, 3, 13, 11, 12}));
+  EXPECT_TRUE(q.empty());
+}
+
+TEST(FairQueue, TakingTheLastJobOfAPriorityLeavesTheOthersServed) {
+  FairQueue q;
+  q.push_back("a", job(1, 2));
+  q.push_back("b", job(2, 2));
+  q.push_back("a", job(3));
+  ASSERT_TRUE(q.take(1).has_value());
+  ASSERT_TRUE(q.take(2).has_value());
+  EXPECT_FALSE(q.empty());
+  EXPECT_EQ(drain(q, kAll), (std::vector<std::int64_t>{3}));
   EXPECT_TRUE(q.empty());
 }
 
@@ -90,6 +118,34 @@ TEST(FairShare, SecondClientsSubmissionStartsWithinAFewJobs) {
     const auto rank = std::find(seqs.begin(), seqs.end(), r.seq) - seqs.begin();
     EXPECT_LT(rank, 6) << "job " << r.index << " of the second client ran " << rank + 1 << "th";
   }
+}
+
+// Client A queues 30 jobs at the default priority, then client B 3 at priority 1, while no
+// worker is connected; one worker running one job at a time must run B's three first.
+TEST(FairShare, HigherPrioritySubmissionRunsFirst) {
+  ServiceUnderTest s("priority_share");
+  s.start_coordinator({"--prefetch", "0"});
+  auto a = s.client(10.0);
+  auto b = s.client(10.0);
+  proto::SubmitRequest long_one;
+  long_one.case_content = synthetic_case();
+  for (int i = 0; i < 30; ++i) long_one.coefficient_sets.push_back(paper_coefficients(1e-3 * i));
+  proto::SubmitRequest urgent;
+  urgent.case_content = synthetic_case();
+  urgent.priority = 1;
+  for (int i = 0; i < 3; ++i)
+    urgent.coefficient_sets.push_back(paper_coefficients(-1e-3 * (i + 1)));
+  const auto campaign_a = a->submit(long_one).campaign;
+  const auto campaign_b = b->submit(urgent).campaign;
+  s.start_worker({"--threads", "1"});
+  const auto results_a = a->wait_for_results(campaign_a, 120.0);
+  const auto results_b = b->wait_for_results(campaign_b, 120.0);
+  ASSERT_EQ(results_a.size(), 30u);
+  ASSERT_EQ(results_b.size(), 3u);
+  std::int64_t last_b = 0, first_a = std::numeric_limits<std::int64_t>::max();
+  for (const auto& r : results_b) last_b = std::max(last_b, r.seq);
+  for (const auto& r : results_a) first_a = std::min(first_a, r.seq);
+  EXPECT_LT(last_b, first_a) << "a job of the default-priority campaign ran before the urgent ones";
 }
 
 }  // namespace
