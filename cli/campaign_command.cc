@@ -101,6 +101,10 @@ int run_campaign(const CampaignOptions& o) {
   ServiceOptions service = o.service;
   // The embedded service keeps its store with the results, so a rerun resumes.
   if (!service.remote() && service.store.empty()) service.store = (out / "store").string();
+  // Its optimisations are ranked by work left (coordinator/remaining_work_ranking.h); a job
+  // prefetched by a worker would run there whatever the ranking says meanwhile, and with two
+  // optimisations per slot the next job is already queued when a result arrives.
+  service.local.prefetch = 0;
   const ServiceSession session = start_service(service, o.log_level);
   std::cout << "campaign " << name << ": " << items.size() << " optimisation(s) through "
             << session.endpoint << '\n';

@@ -26,6 +26,9 @@ void LocalServiceOptions::validate() const {
     d.address = http;
     d.validate();  // loopback only: the embedded service has no token
   }
+  if (prefetch < 0 || prefetch > 64) {
+    throw InputError("prefetch", std::to_string(prefetch) + " is outside [0, 64]");
+  }
   if (!(start_timeout_s > 0.0 && start_timeout_s <= 600.0)) {
     throw InputError("start_timeout_s", std::to_string(start_timeout_s) + " is outside (0, 600]");
   }
@@ -59,7 +62,9 @@ LocalService::LocalService(LocalServiceOptions o) {
                                             "--log-level",
                                             o.log_level,
                                             "--exit-with-parent",
-                                            parent};
+                                            parent,
+                                            "--prefetch",
+                                            std::to_string(o.prefetch)};
   if (!o.http.empty()) {
     coordinator_args.push_back("--http");
     coordinator_args.push_back(o.http);

@@ -25,6 +25,10 @@ struct LocalServiceOptions {
   std::string log_level = "warn";
   /// The coordinator's dashboard HOST:PORT (empty: none); loopback only (no token here).
   std::string http;
+  /// Jobs the coordinator sends a worker beyond its slots (BrokerOptions::prefetch), in
+  /// [0, 64]. 0 for many sequential clients ranked by priority: a job held by a worker runs
+  /// there whatever is queued meanwhile, so prefetching would undo the priority order.
+  int prefetch = 1;
 
   /// Throws InputError naming the first invalid field.
   void validate() const;

@@ -204,6 +204,8 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw,
   lo.tcopt_binary = binary;
   lo.store_directory = o.store;
   lo.log_level = o.log_level;
+  // The optimisations are ranked by work left; a prefetched job would defeat the order.
+  lo.prefetch = 0;
   lo.validate();
 
   // Powell asks for one point at a time, so the cases run side by side to keep every
