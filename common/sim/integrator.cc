@@ -133,6 +133,11 @@ Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_
   // Without this CVODE stops after 10 failures of the RHS to evaluate in one step.
   d.check(CVodeSetMaxConvFails(d.cvode, 20), "CVodeSetMaxConvFails");
   d.check(CVodeSetMaxOrd(d.cvode, options.max_order), "CVodeSetMaxOrd");
+  d.check(CVodeSetJacEvalFrequency(d.cvode, static_cast<long int>(options.jacobian_max_age_steps)),
+          "CVodeSetJacEvalFrequency");
+  d.check(
+      CVodeSetLSetupFrequency(d.cvode, static_cast<long int>(options.linear_setup_max_age_steps)),
+      "CVodeSetLSetupFrequency");
   d.check(CVodeSetStabLimDet(d.cvode, options.stability_limit_detection ? SUNTRUE : SUNFALSE),
           "CVodeSetStabLimDet");
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "common/util/input_error.h"
 
@@ -23,6 +24,13 @@ void IntegratorOptions::validate(const std::string& path) const {
   if (max_order < 1 || max_order > 5) {
     throw InputError(name("max_order"),
                      "is " + std::to_string(max_order) + "; it must be in [1, 5]");
+  }
+  for (const auto& [field, steps] :
+       {std::pair{"jacobian_max_age_steps", jacobian_max_age_steps},
+        std::pair{"linear_setup_max_age_steps", linear_setup_max_age_steps}}) {
+    if (steps < 1 || steps > 1'000'000) {
+      throw InputError(name(field), "is " + std::to_string(steps) + "; it must be in [1, 1000000]");
+    }
   }
 }
 

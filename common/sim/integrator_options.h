@@ -35,6 +35,13 @@ struct IntegratorOptions {
   /// CVODE's BDF stability-limit detection (CVodeSetStabLimDet): lowers the order when the
   /// step is held back by the stability of orders 3-5 rather than by accuracy.
   bool stability_limit_detection = false;
+  /// Steps after which CVODE evaluates the Jacobian again even when Newton's iteration still
+  /// converges with the old one (CVodeSetJacEvalFrequency; CVODE's default 51). Must be in
+  /// [1, 1e6].
+  long long jacobian_max_age_steps = 51;
+  /// Steps after which CVODE forms and factors the Newton matrix again with the Jacobian it
+  /// has (CVodeSetLSetupFrequency; CVODE's default 20). Must be in [1, 1e6].
+  long long linear_setup_max_age_steps = 20;
 
   /// Throws InputError naming the field (prefixed by `path`, e.g. "case.solver"), its value
   /// and the allowed range.

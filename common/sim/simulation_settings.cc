@@ -69,6 +69,10 @@ SimulationSettings parse_simulation_settings(const nlohmann::json& json, const s
   s.solver.max_order = static_cast<int>(max_order);
   s.solver.stability_limit_detection =
       r.boolean_or("stability_limit_detection", s.solver.stability_limit_detection);
+  s.solver.jacobian_max_age_steps =
+      r.integer_or("jacobian_max_age_steps", s.solver.jacobian_max_age_steps);
+  s.solver.linear_setup_max_age_steps =
+      r.integer_or("linear_setup_max_age_steps", s.solver.linear_setup_max_age_steps);
   s.output_step_m = r.number_or("output_step_m", s.output_step_m);
   s.sample_step_m = r.number_or("sample_step_m", s.sample_step_m);
   s.start_m = r.number_or("start_m", s.start_m);

@@ -42,13 +42,19 @@ struct SimulationSettings {
   /// steps, 4 208 now, the QFs within 0.04 % and less sensitive to last-bit changes); order 2
   /// alone (A-stable) was as good on smooth runs but took 2.3 times the steps on a rough curve
   /// whose wheelsets oscillate (docs/model.md Sec. 9, "Order of the method").
+  /// The Jacobian is kept for up to 200 steps and the Newton matrix for up to 40 (CVODE's
+  /// defaults 51 and 20) as long as Newton's iteration converges with them: with the defaults
+  /// at least three quarters of the seed route's Jacobians were the age limit's, not a failed
+  /// convergence's, and a Jacobian costs 36 right-hand sides (docs/model.md Sec. 9).
   IntegratorOptions solver{.relative_tolerance = 1e-5,
                            .absolute_tolerance = 1e-7,
                            .max_step_s = 0.0,
                            .max_steps = 2'000'000,
                            .wall_clock_limit_s = 60.0,
                            .max_order = 3,
-                           .stability_limit_detection = true};
+                           .stability_limit_detection = true,
+                           .jacobian_max_age_steps = 200,
+                           .linear_setup_max_age_steps = 40};
   /// Distance between rows of the history, m. Must be a positive multiple of sample_step_m
   /// (within rounding).
   double output_step_m = 0.5;
@@ -78,7 +84,7 @@ struct SimulationSettings {
 
 /// Reads the "simulation" object of a case (every key optional; unknown keys rejected).
 /// Keys: relative_tolerance, absolute_tolerance, max_step_s, max_steps, wall_clock_limit_s,
-/// max_order, stability_limit_detection,
+/// max_order, stability_limit_detection, jacobian_max_age_steps, linear_setup_max_age_steps,
 /// output_step_m, sample_step_m, start_m, end_m, qf_window_begin_m, qf_window_end_m,
 /// qf_penalty, initial_lateral_offset_m, nadal_limit, nadal_window_m, lift_off_distance_m,
 /// lateral_limit_m, fastsim_strips, fastsim_elements_per_strip.

@@ -124,6 +124,13 @@ TEST(SimulateCommand, RefusesARunBeyondTheRouteOrAnAbsurdLimit) {
     EXPECT_NE(bad_order.output.find("simulation.max_order"), std::string::npos) << bad_order.output;
     EXPECT_NE(bad_order.output.find("[1, 5]"), std::string::npos) << bad_order.output;
   }
+  for (const char* key : {"jacobian_max_age_steps", "linear_setup_max_age_steps"}) {
+    const auto too_old = refused({{key, 0}, {"end_m", 10.0}});
+    EXPECT_EQ(too_old.exit_code, 2) << too_old.output;
+    EXPECT_NE(too_old.output.find(std::string("simulation.") + key), std::string::npos)
+        << too_old.output;
+    EXPECT_NE(too_old.output.find("[1, 1000000]"), std::string::npos) << too_old.output;
+  }
   const auto not_a_flag = refused({{"stability_limit_detection", 1}, {"end_m", 10.0}});
   EXPECT_EQ(not_a_flag.exit_code, 2) << not_a_flag.output;
   EXPECT_NE(not_a_flag.output.find("simulation.stability_limit_detection"), std::string::npos)

@@ -107,6 +107,14 @@ TEST(IntegratorOptions, EachBadFieldIsNamed) {
     o.max_order = order;
     EXPECT_EQ(field_of(o), "case.solver.max_order");
   }
+  for (long long steps : {0LL, -1LL, 1'000'001LL}) {
+    o = {};
+    o.jacobian_max_age_steps = steps;
+    EXPECT_EQ(field_of(o), "case.solver.jacobian_max_age_steps");
+    o = {};
+    o.linear_setup_max_age_steps = steps;
+    EXPECT_EQ(field_of(o), "case.solver.linear_setup_max_age_steps");
+  }
 }
 
 TEST(Integrator, StiffLinearSystemMatchesItsExactSolution) {
@@ -177,6 +185,34 @@ TEST(Integrator, EveryOrderLimitFollowsTheDampedOscillator) {
     steps[order] = integrator.statistics().steps;
   }
   EXPECT_GT(steps[2], steps[5]);
+}
+
+// A Jacobian kept for many steps changes how often Newton's matrix is rebuilt, never the
+// accuracy (the local error test does not use it): the stiff system still follows its exact
+// solution, with fewer Jacobians than at CVODE's default age limit.
+TEST(Integrator, LongLivedJacobianStillFollowsTheStiffSystem) {
+  long long jacobians[2] = {};
+  for (int k = 0; k < 2; ++k) {
+    StiffLinear system;
+    IntegratorOptions options;
+    options.relative_tolerance = 1e-8;
+    options.absolute_tolerance = 1e-10;
+    if (k == 1) {
+      options.jacobian_max_age_steps = 500;
+      options.linear_setup_max_age_steps = 100;
+    }
+    Integrator integrator(system, std::vector<double>{2.0, 0.0}, 0.0, options);
+    double worst = 0.0;
+    for (double t = 0.001; t <= 10.0 + 1e-12; t += 0.001 * std::ceil(t / 0.05)) {
+      ASSERT_EQ(integrator.advance_to(t).status, RunStatus::kOk);
+      const double slow = std::exp(-t), fast = std::exp(-1000.0 * t);
+      worst = std::max(worst, std::abs(integrator.state()[0] - (slow + fast)));
+      worst = std::max(worst, std::abs(integrator.state()[1] - (slow - fast)));
+    }
+    EXPECT_LT(worst, 1e-6) << "age limits " << options.jacobian_max_age_steps;
+    jacobians[k] = integrator.statistics().jacobian_evaluations;
+  }
+  EXPECT_LT(jacobians[1], jacobians[0]);
 }
 
 TEST(Integrator, NonFiniteRightHandSideEndsWithSolverFailed) {
