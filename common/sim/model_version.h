@@ -15,6 +15,8 @@ namespace tcopt::sim {
 //                  internal step (within 0.08 % of vehicle-sim-3, tests/data/accuracy-guard)
 //   vehicle-sim-5  BDF order at most 3 with CVODE's stability-limit detection (order 2 was
 //                  slow on rough curves); the samples of vehicle-sim-4 (within 0.04 %)
-inline constexpr const char* kModelVersion = "vehicle-sim-5";
+//   vehicle-sim-6  Jacobian kept up to 200 steps, Newton matrix up to 40 (were CVODE's 51,
+//                  20; within 0.05 % of vehicle-sim-3)
+inline constexpr const char* kModelVersion = "vehicle-sim-6";
 
 }  // namespace tcopt::sim
