@@ -213,6 +213,8 @@ inline GapDerivatives gap_at(const Profile& wheel, const CubicSpline& rail, doub
 double WheelRailGeometry::refine_minimum(const SidePose& p, double a, double b,
                                          double x) const noexcept {
   const double c = p.cos_roll, s = p.sin_roll;
+  const double lo = a, hi = b;
+  bool edge_checked = false;
   // Safeguarded Newton on dg/dS = 0 inside the bracket [a, b] of the scan minimum: a Newton
   // step below 1e-11 m ends it (the error is then of the order of its square); otherwise a
   // step leaving the bracket, or a non-convex point, bisects.
@@ -228,7 +230,20 @@ double WheelRailGeometry::refine_minimum(const SidePose& p, double a, double b,
     if (d.second > 0) {
       const double step = d.slope / d.second;
       if (std::abs(step) < 1e-11) return x - step;
-      if (x - step > a && x - step < b) next = x - step;
+      if (x - step > a && x - step < b) {
+        next = x - step;
+      } else if (!edge_checked && (x - step >= hi || x - step <= lo)) {
+        // Newton points beyond the bracket's own edge: when the gap still falls there (its
+        // slope has the sign it has here), the lowest point of the bracket is that edge,
+        // which is no minimum of the pose, and bisecting towards it would take ~30 steps.
+        edge_checked = true;
+        const double edge = x - step >= hi ? hi : lo;
+        const double edge_slope =
+            gap_at(wheel_, rail_surface_, half_taping_m_, r0_m_, p.u_m, p.w_m, c, s, edge).slope;
+        if ((edge == hi && d.slope <= 0 && edge_slope <= 0) ||
+            (edge == lo && d.slope > 0 && edge_slope > 0))
+          return edge;
+      }
     }
     if (b - a < 1e-11) return next;
     x = next;
