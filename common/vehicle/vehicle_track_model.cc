@@ -602,29 +602,48 @@ std::vector<double> VehicleTrackModel::equilibrium_state() const {
     y[L.body(*it) + StateLayout::kZ] = body_z[*it];
   }
 
-  {
+  // The guess is made for level straight track; there Newton's method from it converges in
+  // a few iterations. In a curve or cant it does not (the cant deficiency moves the wheelsets
+  // across contact-point jumps, where the residual is not smooth): a damped Newton run from
+  // it spent 40 iterations and failed, so it is not tried there.
+  bool level_straight = true;
+  for (const Body& b : vehicle_.bodies) {
+    const FrameGeometry g = route_.at(options_.start_arc_length_m + b.x_m);
+    level_straight = level_straight && g.curvature_1pm == 0.0 && g.curvature_rate_1pm2 == 0.0 &&
+                     g.cant_angle_rad == 0.0 && g.cant_angle_rate_1pm == 0.0 &&
+                     g.cant_angle_accel_1pm2 == 0.0;
+  }
+  if (level_straight) {
     std::vector<double> polished = y;
     if (newton_equilibrium(polished)) return polished;
   }
-  // Newton's method alone fails from a poor guess (a curve, flange contact): relax the model
-  // dynamically first, with the route frozen at t = 0 so that the steady state is a rest
-  // point of the damped system, then polish by Newton.
+  // Otherwise relax the model dynamically first, with the route frozen at t = 0 so that the
+  // steady state is a rest point of the damped system, and polish by Newton after each chunk.
+  // The relaxation's path needs no accuracy (Newton's polish sets the result), so its
+  // tolerances are loose; the chunks start short and double (up to 0.25 s), since the
+  // wheelsets settle into Newton's reach within a few hundredths of a second in the seed
+  // route's curve (docs/model.md Sec. 9).
   FrozenModel frozen(*this);
   sim::IntegratorOptions relax;
-  relax.relative_tolerance = 1e-6;
-  relax.absolute_tolerance = 1e-9;
+  relax.relative_tolerance = 1e-3;
+  relax.absolute_tolerance = 1e-6;
   relax.wall_clock_limit_s = 60.0;
   sim::Integrator integrator(frozen, y, 0.0, relax);
-  for (int chunk = 1; chunk <= 40; ++chunk) {
-    const sim::AdvanceResult step = integrator.advance_to(0.25 * chunk);
+  constexpr double kFirstChunk_s = 0.02, kLongestChunk_s = 0.25, kLongestRelaxation_s = 10.0;
+  double t_s = 0.0;
+  for (double chunk_s = kFirstChunk_s; t_s < kLongestRelaxation_s;
+       chunk_s = std::min(2.0 * chunk_s, kLongestChunk_s)) {
+    t_s += chunk_s;
+    const sim::AdvanceResult step = integrator.advance_to(t_s);
     if (step.status != sim::RunStatus::kOk) break;
     std::vector<double> trial(integrator.state().begin(), integrator.state().end());
     for (std::size_t i = L.positions(); i < 2 * L.positions(); ++i) trial[i] = 0.0;
     if (newton_equilibrium(trial)) return trial;
     // Where a second contact point sits right at zero penetration the residual is not smooth
-    // and Newton may stall; a relaxed state at rest to within 1e-4 m/s² is then accepted.
+    // and Newton may stall; a state relaxed for 2 s and at rest to within 1e-4 m/s² is then
+    // accepted.
     std::vector<double> ydot(L.size());
-    if (chunk >= 8 && evaluate(0.0, integrator.state().data(), ydot.data(), nullptr)) {
+    if (t_s >= 2.0 && evaluate(0.0, integrator.state().data(), ydot.data(), nullptr)) {
       double worst = 0.0;
       for (std::size_t i = L.positions(); i < L.size(); ++i)
         worst = std::max(worst, std::abs(ydot[i]));

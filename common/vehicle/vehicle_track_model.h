@@ -93,7 +93,8 @@ class VehicleTrackModel final : public sim::OdeSystem {
 
   /// Static equilibrium at t = 0 with all velocities zero (in a circle: steady curving):
   /// positions and spin perturbations solved by Newton's method so that every acceleration
-  /// vanishes, after dynamic relaxation when Newton alone fails. Returns the state; throws
+  /// vanishes: from a guess for level straight track where the start is one, else (or when
+  /// Newton alone fails) after dynamic relaxation. Returns the state; throws
   /// std::runtime_error if none is found.
   std::vector<double> equilibrium_state() const;
 
