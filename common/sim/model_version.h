@@ -17,6 +17,9 @@ namespace tcopt::sim {
 //                  slow on rough curves); the samples of vehicle-sim-4 (within 0.04 %)
 //   vehicle-sim-6  Jacobian kept up to 200 steps, Newton matrix up to 40 (were CVODE's 51,
 //                  20; within 0.05 % of vehicle-sim-3)
-inline constexpr const char* kModelVersion = "vehicle-sim-6";
+//   vehicle-sim-7  static equilibrium where the start is in a curve: dynamic relaxation first,
+//                  looser relaxation tolerances, chunks from 0.02 s (the same equilibria to
+//                  Newton's tolerance; runs starting on level straight track bit for bit)
+inline constexpr const char* kModelVersion = "vehicle-sim-7";
 
 }  // namespace tcopt::sim

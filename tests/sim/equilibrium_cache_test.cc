@@ -65,6 +65,33 @@ TEST(EquilibriumCache, RunsStartingOnTheSameStraightShareOneBitIdenticalState) {
   EXPECT_TRUE(same_bits(shared, other.model.equilibrium_state()));
 }
 
+// In a curve the equilibrium comes from a dynamic relaxation and Newton's polish: still a
+// function of the key alone, bit for bit, whatever the model computed before (its contact
+// forces are remembered between evaluations) and whichever route object it reads.
+TEST(EquilibriumCache, InTheTransitionTheStateIsAPureFunctionOfItsKey) {
+  cases::Case c = seed_route();
+  c.gravity = 9.8075;  // a key no other test of this process has used
+  c.simulation.start_m = 100.0;
+  c.simulation.end_m = 102.0;
+  const ModelOfCase first(c, {});
+  const ModelOfCase second(c, {});
+  ASSERT_EQ(first.model.equilibrium_key(), second.model.equilibrium_key());
+  // The second model has evaluated another state first.
+  std::vector<double> elsewhere(second.model.size(), 0.0);
+  std::vector<double> ydot(second.model.size());
+  EXPECT_TRUE(second.model.evaluate(0.0, elsewhere.data(), ydot.data(), nullptr));
+  const std::vector<double> fresh = first.model.equilibrium_state();
+  EXPECT_TRUE(same_bits(fresh, second.model.equilibrium_state()));
+  const std::size_t hits = equilibrium_cache_hits();
+  EXPECT_TRUE(same_bits(fresh, cached_equilibrium_state(second.model)));
+  EXPECT_TRUE(same_bits(fresh, cached_equilibrium_state(first.model)));
+  EXPECT_EQ(equilibrium_cache_hits(), hits + 1);
+  // A true rest point of the model there (the spin perturbations are no accelerations).
+  ASSERT_TRUE(first.model.evaluate(0.0, fresh.data(), ydot.data(), nullptr));
+  const vehicle::StateLayout& layout = first.model.layout();
+  for (std::size_t i = layout.positions(); i < layout.size(); ++i) EXPECT_NEAR(ydot[i], 0.0, 1e-6);
+}
+
 TEST(EquilibriumCache, WhatTheEquilibriumDependsOnSeparatesTheKeys) {
   const cases::Case c = seed_route();
   const std::string key = ModelOfCase(c, {}).model.equilibrium_key();

@@ -1,9 +1,13 @@
 // Quasi-static validation of the model: weight balance at rest and steady curving, each
 // against an independent closed form.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
+#include "common/case/case.h"
+#include "common/sim/evaluate.h"
 #include "common/util/input_error.h"
 #include "common/vehicle/vehicle_track_model.h"
 #include "tests/support/two_axle_layout.h"
@@ -192,6 +196,81 @@ TEST(Equilibrium, TheEmptyCarCarriesAQuarterOfItsTareOnEachWheel) {
                                 std::sqrt(1.0 - (kCant / kBase) * (kCant / kBase)));
   const Loads curving = loads_at_equilibrium(f, curve, v_eq);
   EXPECT_NEAR(curving.body_specific_force_mps2, 0.0, 0.05);
+}
+
+}  // namespace
+}  // namespace tcopt::vehicle
+
+namespace tcopt::vehicle {
+namespace {
+
+// Steady curving with the start in a curve (the equilibrium found by dynamic relaxation and
+// Newton's polish): every acceleration vanishes, and the rails' lateral forces on the wheels
+// carry the unbalanced lateral force of the whole car, each body's mass times the lateral
+// acceleration of its track frame less gravity's lateral component there (docs/model.md
+// Sec. 2): in a circle the cant deficiency v² k cos Φ + g sin Φ (Φ < 0 where the right rail is
+// raised); in a transition the frame's roll acceleration v² Φ'' acting at the body's height
+// adds to it (frame_motion(), the model's track frame, tested on its own). However the
+// suspension shares the force inside the car. The frames of bodies a few metres apart turn
+// against each other by a few mrad and the bodies ride off their frames' axes by millimetres;
+// where the start is, both change the balance by far less than the 1 % allowed (deeper into
+// the transition the frames' cant differs more between the bodies, and the vertical loads'
+// components across them reach 2 %).
+void expect_curving_balance(const VehicleTopology& vehicle, const RouteGeometry& route,
+                            double start_m, double speed_mps, const char* what) {
+  const TrackParameters track =
+      load_track_parameters(test_support::source_path("cases/tracks/ballasted-track.json"));
+  const auto contact = sim::make_contact_geometry(vehicle, track);
+  ModelOptions options;
+  options.speed_mps = speed_mps;
+  options.start_arc_length_m = start_m;
+  const testing::AtEquilibrium e =
+      testing::at_equilibrium(vehicle, track, *contact, route, options);
+  ASSERT_TRUE(e.evaluated) << what;
+  const StateLayout layout(vehicle);
+  double worst = 0.0;
+  for (std::size_t i = layout.positions(); i < layout.size(); ++i)
+    worst = std::max(worst, std::abs(e.derivative[i]));
+  EXPECT_LT(worst, 1e-6) << what;
+  double required = 0.0;
+  for (const Body& b : vehicle.bodies) {
+    const FrameGeometry g = route.at(start_m + b.x_m);
+    const double v2 = speed_mps * speed_mps;
+    double lateral =
+        v2 * g.curvature_1pm * std::cos(g.cant_angle_rad) + kGravity * std::sin(g.cant_angle_rad);
+    if (g.cant_angle_accel_1pm2 != 0.0 || g.cant_angle_rate_1pm != 0.0) {
+      // α × p and ω × (ω × p) at the body's reference point p = (0, 0, h) in the frame.
+      const FrameMotion f = frame_motion(g, speed_mps, kGravity);
+      const double h = b.rigid() ? b.cg_height_m : contact->rest_height_m();
+      lateral +=
+          -f.angular_acceleration.x() * h + f.angular_velocity.y() * f.angular_velocity.z() * h;
+    }
+    required += b.mass_kg * lateral;
+  }
+  double carried = 0.0;  // on the wheelsets, + to the left: the right wheels' Y minus the left's
+  for (const auto& wheels : e.outputs.wheels)
+    carried += wheels[1].lateral_force_y_n - wheels[0].lateral_force_y_n;
+  std::printf("%s: lateral contact force %.1f N, cant deficiency force %.1f N\n", what, carried,
+              required);
+  EXPECT_GT(std::abs(required), 5'000.0) << what;  // a real deficiency, not a balance of zeros
+  EXPECT_NEAR(carried, required, 0.01 * std::abs(required)) << what;
+}
+
+TEST(Equilibrium, StartingInTheCurveTheContactsCarryTheCantDeficiencyOfTheWholeCar) {
+  const track::Route circle = testing::circle_route(600.0, 0.16, 200.0);
+  const TrackRouteGeometry in_circle(circle);
+  const cases::Case seed = cases::load_case(test_support::source_path("cases/paper-route.json"));
+  const track::Route seed_route(sim::route_with_coefficients(seed, {}));
+  const TrackRouteGeometry on_seed_route(seed_route);
+  const VehicleTopology two_axle =
+      load_vehicle(test_support::source_path("cases/vehicles/two-axle-freight-car.json"));
+  const VehicleTopology bogie =
+      load_vehicle(test_support::source_path("cases/vehicles/bogie-passenger-car.json"));
+  expect_curving_balance(two_axle, in_circle, 100.0, 45.0, "two-axle car, R 600 m circle");
+  expect_curving_balance(bogie, in_circle, 100.0, 45.0, "bogie car, R 600 m circle");
+  // In the transition at 100 m, where the benchmark's 2 m job starts: every body's frame has
+  // its own curvature and cant.
+  expect_curving_balance(two_axle, on_seed_route, 100.0, 45.0, "two-axle car, seed route 100 m");
 }
 
 }  // namespace
