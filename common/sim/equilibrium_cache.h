@@ -1,9 +1,9 @@
 #pragma once
 // Static equilibria computed once per process: a run starts from the model's static
-// equilibrium (Newton's method, after dynamic relaxation where Newton alone fails), which
-// depends only on the vehicle, track, contact geometry, speed and the route's geometry at the
-// start, not on the coefficients of a transition that begins later. An optimisation's jobs
-// all start on the same straight track, so a worker solves it once.
+// equilibrium (Newton's method; in a curve, or where Newton alone fails, after dynamic
+// relaxation), which depends only on the vehicle, track, contact geometry, speed and the
+// route's geometry at the start, not on the coefficients of a transition that begins later.
+// An optimisation's jobs all start on the same straight track, so a worker solves it once.
 
 #include <cstddef>
 #include <vector>
