@@ -35,13 +35,14 @@ track::RouteSpec route_with_coefficients(const cases::Case& c,
 }
 
 Evaluation evaluate(const cases::Case& c, std::span<const double> coefficients,
-                    const std::function<void(const RunSample&)>& on_output) {
+                    const std::function<void(const RunSample&)>& on_output,
+                    const std::optional<QfBound>& bound) {
   const track::Route route(route_with_coefficients(c, coefficients));
   const vehicle::TrackRouteGeometry geometry(route);
   const auto contact = shared_contact_geometry(c.vehicle, c.track);
   Evaluation e;
-  const RunInputs inputs{geometry, route.length(), c.speed,      c.vehicle,
-                         c.track,  *contact,       c.simulation, c.gravity};
+  const RunInputs inputs{geometry, route.length(), c.speed,   c.vehicle, c.track,
+                         *contact, c.simulation,   c.gravity, bound};
   e.run = run_simulation(inputs, on_output);
   const track::CriteriaMaxima m = track::criteria_maxima(route, c.speed, 0.05, c.gravity);
   e.criteria = {{"a_mps2", m.a.value},

@@ -28,8 +28,10 @@ track::RouteSpec route_with_coefficients(const cases::Case& c,
 
 /// Simulates the case (its vehicle, track, speed and simulation settings) with the given
 /// coefficients. Never throws for a physical failure (the status says it); throws InputError
-/// for invalid coefficients. Thread-safe: every call builds its own objects.
+/// for invalid coefficients. Thread-safe: every call builds its own objects. `bound`, when
+/// set, makes it a bounded evaluation (RunInputs::stop_above).
 Evaluation evaluate(const cases::Case& c, std::span<const double> coefficients,
-                    const std::function<void(const RunSample&)>& on_output = {});
+                    const std::function<void(const RunSample&)>& on_output = {},
+                    const std::optional<QfBound>& bound = std::nullopt);
 
 }  // namespace tcopt::sim

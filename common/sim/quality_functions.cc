@@ -66,9 +66,12 @@ void QualityFunctionAccumulator::add(double s_m,
 
 std::array<double, kQualityFunctionCount> QualityFunctionAccumulator::values() const {
   std::array<double, kQualityFunctionCount> v{};
-  const double length = end_m_ - begin_m_;
-  for (int q = 0; q < kQualityFunctionCount; ++q) v[q] = sum_[q] / length;
+  for (int q = 0; q < kQualityFunctionCount; ++q) v[q] = lower_bound(q);
   return v;
+}
+
+double QualityFunctionAccumulator::lower_bound(int q) const {
+  return sum_[static_cast<std::size_t>(q)] / (end_m_ - begin_m_);
 }
 
 }  // namespace tcopt::sim

@@ -36,6 +36,10 @@ class QualityFunctionAccumulator {
   void add(double s_m, const std::array<double, kQualityFunctionCount>& integrand);
   /// L_C⁻¹∫…dl for each QF, L_C = end − begin.
   std::array<double, kQualityFunctionCount> values() const;
+  /// values()[q] of the samples so far: every integrand is non-negative, so it never
+  /// decreases as samples are added and is a lower bound of the final value, bit for bit the
+  /// same division as values().
+  double lower_bound(int q) const;
   /// Length of the window covered by samples so far, m.
   double covered_m() const { return covered_m_; }
 

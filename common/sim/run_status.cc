@@ -5,13 +5,14 @@
 
 namespace tcopt::sim {
 namespace {
-constexpr std::array<std::pair<RunStatus, std::string_view>, 6> kNames = {{
+constexpr std::array<std::pair<RunStatus, std::string_view>, 7> kNames = {{
     {RunStatus::kOk, "ok"},
     {RunStatus::kDerailed, "derailed"},
     {RunStatus::kSolverFailed, "solver_failed"},
     {RunStatus::kTimeout, "timeout"},
     {RunStatus::kInvalidInput, "invalid_input"},
     {RunStatus::kWorkerFailed, "worker_failed"},
+    {RunStatus::kBounded, "bounded"},
 }};
 }  // namespace
 

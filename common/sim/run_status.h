@@ -14,10 +14,13 @@ enum class RunStatus {
   kTimeout,       ///< the case's wall-clock limit per simulation was reached
   kInvalidInput,  ///< the case or coefficients were rejected before running
   kWorkerFailed,  ///< the service gave up after the job killed or lost workers repeatedly
+  /// stopped early: a QF's lower bound passed the job's bound (RunInputs::stop_above); the
+  /// QFs are lower bounds of the full run's
+  kBounded,
 };
 
 /// Wire and file spelling: "ok", "derailed", "solver_failed", "timeout", "invalid_input",
-/// "worker_failed".
+/// "worker_failed", "bounded".
 std::string_view to_string(RunStatus status);
 std::optional<RunStatus> run_status_from_string(std::string_view text);
 

@@ -10,6 +10,7 @@
 #include "common/contact/rail_60e1_profile.h"
 #include "common/contact/s1002_profile.h"
 #include "common/sim/equilibrium_cache.h"
+#include "common/util/input_error.h"
 #include "common/vehicle/state_layout.h"
 
 namespace tcopt::sim {
@@ -142,6 +143,12 @@ RunResult run_simulation(const RunInputs& in,
   const auto started = std::chrono::steady_clock::now();
   const SimulationSettings& set = in.settings;
   set.validate();
+  if (in.stop_above) {
+    if (in.stop_above->qf_index < 0 || in.stop_above->qf_index >= kQualityFunctionCount) {
+      throw InputError("bound.value", "must name a QF (QF1..QF9)");
+    }
+    if (!std::isfinite(in.stop_above->above)) throw InputError("bound.above", "must be finite");
+  }
   RunResult result;
   const double start = set.start_m;
   const double end = set.end_m.value_or(in.route_length_m);
@@ -159,7 +166,7 @@ RunResult run_simulation(const RunInputs& in,
   const auto finish = [&](RunStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    if (status != RunStatus::kOk) result.qf.fill(set.qf_penalty);
+    if (status != RunStatus::kOk && status != RunStatus::kBounded) result.qf.fill(set.qf_penalty);
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
@@ -240,6 +247,16 @@ RunResult run_simulation(const RunInputs& in,
     if (!derailed.empty()) {
       result.statistics = integrator.statistics();
       return finish(RunStatus::kDerailed, derailed + " at s = " + std::to_string(s) + " m");
+    }
+    if (in.stop_above && qf.lower_bound(in.stop_above->qf_index) > in.stop_above->above) {
+      result.statistics = integrator.statistics();
+      result.qf = qf.values();
+      const int q = in.stop_above->qf_index;
+      return finish(RunStatus::kBounded,
+                    quality_function_name(q) + " is at least " +
+                        std::to_string(result.qf[static_cast<std::size_t>(q)]) +
+                        " at s = " + std::to_string(s) + " m, above the bound " +
+                        std::to_string(in.stop_above->above));
     }
     if (k == samples) break;
     previous = k;

@@ -3,6 +3,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -18,6 +19,15 @@
 
 namespace tcopt::sim {
 
+/// A bounded evaluation (docs/optimiser.md, "Bounded evaluations"): the run stops as soon as
+/// QF number `qf_index` + 1 can no longer end at or below `above`. Every QF integrand is
+/// non-negative, so the integral so far over the window's whole length is a lower bound of
+/// the final QF; the stop depends on the run and the bound alone, so it is reproducible.
+struct QfBound {
+  int qf_index = 6;    ///< 0..kQualityFunctionCount-1 (6: QF7)
+  double above = 0.0;  ///< finite
+};
+
 /// Everything one simulation needs. References must outlive the call.
 struct RunInputs {
   const vehicle::RouteGeometry& route;
@@ -29,6 +39,8 @@ struct RunInputs {
   SimulationSettings settings;
   /// Gravitational acceleration g in m/s², > 0 (the case's gravity_mps2).
   double gravity_mps2 = vehicle::kGravity;
+  /// When set, the run ends with status bounded once the QF's lower bound exceeds it.
+  std::optional<QfBound> stop_above;
 };
 
 /// One sample of a run, handed to the history writer every output step.
@@ -46,7 +58,7 @@ struct RunResult {
   RunStatus status = RunStatus::kOk;
   std::string message;  ///< why, when status is not ok
   /// QF1..QF9 (seed Sec. 3.3) over the window; every one is settings.qf_penalty when the run
-  /// did not reach its end.
+  /// did not reach its end, except a bounded run's: the lower bounds where it stopped.
   std::array<double, kQualityFunctionCount> qf{};
   IntegratorStatistics statistics;
   double wall_time_s = 0.0;                   ///< whole run, set-up included
@@ -68,7 +80,10 @@ long long next_sample(long long k, double step_in_grid_steps, long long per_outp
 /// Runs one simulation from the static equilibrium at settings.start_m to the end. Never
 /// throws for a physical failure: derailment, solver failure and timeout are statuses.
 /// Throws InputError for invalid settings. `on_output` (may be empty) gets a sample every
-/// settings.output_step_m, the first at the start.
+/// settings.output_step_m, the first at the start. With inputs.stop_above the run ends,
+/// status bounded, at the first sample where that QF's lower bound exceeds the bound (a
+/// derailment seen at the same sample is reported instead); throws InputError for a bound
+/// that is not finite or names no QF.
 RunResult run_simulation(const RunInputs& inputs,
                          const std::function<void(const RunSample&)>& on_output = {});
 
