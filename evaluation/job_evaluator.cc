@@ -39,6 +39,12 @@ class CaseEvaluator final : public JobEvaluator {
     if (has_conditions(prepared.content())) return evaluate(prepared.content(), coefficients);
     return choose(prepared.content()).evaluate(prepared, coefficients);
   }
+  proto::Outcome evaluate_bounded(const PreparedCase& prepared,
+                                  const std::vector<double>& coefficients,
+                                  const proto::Bound& bound) const override {
+    if (has_conditions(prepared.content())) return evaluate(prepared.content(), coefficients);
+    return choose(prepared.content()).evaluate_bounded(prepared, coefficients, bound);
+  }
 
  private:
   // A job is one simulation: a case with conditions is split into one job per condition by

@@ -56,6 +56,18 @@ class JobEvaluator {
                                   const std::vector<double>& coefficients) const {
     return evaluate(prepared.content(), coefficients);
   }
+
+  /// A bounded evaluation (proto::Bound, docs/optimiser.md "Bounded evaluations"): the
+  /// outcome of evaluate(), or one with status bounded (the QFs then the lower bounds where
+  /// the run stopped) as soon as the bound is passed. This default runs the evaluation in
+  /// full, which answers any bound: only evaluations whose values are integrals of
+  /// non-negative integrands (the simulation) can stop early.
+  virtual proto::Outcome evaluate_bounded(const PreparedCase& prepared,
+                                          const std::vector<double>& coefficients,
+                                          const proto::Bound& bound) const {
+    (void)bound;
+    return evaluate(prepared, coefficients);
+  }
 };
 
 /// The evaluation the service runs, the one place that chooses the model: the vehicle-track

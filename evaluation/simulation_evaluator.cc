@@ -35,10 +35,27 @@ void SimulationEvaluator::check(const nlohmann::json& case_content,
 
 proto::Outcome SimulationEvaluator::evaluate(const nlohmann::json& case_content,
                                              const std::vector<double>& coefficients) const {
+  return run(case_content, coefficients, nullptr);
+}
+
+proto::Outcome SimulationEvaluator::evaluate_bounded(const PreparedCase& prepared,
+                                                     const std::vector<double>& coefficients,
+                                                     const proto::Bound& bound) const {
+  return run(prepared.content(), coefficients, &bound);
+}
+
+proto::Outcome SimulationEvaluator::run(const nlohmann::json& case_content,
+                                        const std::vector<double>& coefficients,
+                                        const proto::Bound* bound) const {
   proto::Outcome outcome;
   try {
     const cases::Case c = cases::parse_case(case_content);
-    const sim::Evaluation e = sim::evaluate(c, coefficients);
+    std::optional<sim::QfBound> qf_bound;
+    if (bound) {
+      // The codec has checked the name (QF1..QF9) and the value.
+      qf_bound = sim::QfBound{bound->value.back() - '1', bound->above};
+    }
+    const sim::Evaluation e = sim::evaluate(c, coefficients, {}, qf_bound);
     outcome.status = e.run.status;
     outcome.message = e.run.message;
     for (int i = 0; i < sim::kQualityFunctionCount; ++i) {

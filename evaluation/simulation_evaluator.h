@@ -15,7 +15,8 @@ namespace tcopt::evaluation {
 ///   solver:   steps, rhs_evaluations, jacobian_evaluations, error_test_failures,
 ///             convergence_failures, reached_m (car-body arc length reached);
 /// and the run's status (ok, derailed, solver_failed, timeout) or invalid_input for a case
-/// or coefficients the model rejects.
+/// or coefficients the model rejects. evaluate_bounded() stops the run once the bound's QF
+/// can no longer end at or below it (status bounded, sim::QfBound).
 class SimulationEvaluator final : public JobEvaluator {
  public:
   std::string model_version() const override;
@@ -23,6 +24,13 @@ class SimulationEvaluator final : public JobEvaluator {
              const std::vector<double>& coefficients) const override;
   proto::Outcome evaluate(const nlohmann::json& case_content,
                           const std::vector<double>& coefficients) const override;
+  proto::Outcome evaluate_bounded(const PreparedCase& prepared,
+                                  const std::vector<double>& coefficients,
+                                  const proto::Bound& bound) const override;
+
+ private:
+  proto::Outcome run(const nlohmann::json& case_content, const std::vector<double>& coefficients,
+                     const proto::Bound* bound) const;
 };
 
 }  // namespace tcopt::evaluation

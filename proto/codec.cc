@@ -33,12 +33,15 @@ json sweep_json(const std::vector<SweepAxis>& axes) {
   return list;
 }
 
+json bound_json(const Bound& b) { return {{"value", b.value}, {"above", b.above}}; }
+
 json body(const Job& m) {
   json j = {{"job_id", m.job_id},
             {"token", m.token},
             {"case_hash", m.case_hash},
             {"coefficients", m.coefficients}};
   if (m.case_content) j["case"] = *m.case_content;
+  if (m.bound) j["bound"] = bound_json(*m.bound);
   return j;
 }
 json body(const Result& m) {
@@ -67,6 +70,7 @@ json body(const SubmitRequest& m) {
   json j = {{"case", m.case_content}};
   if (!m.idempotency_key.empty()) j["idempotency_key"] = m.idempotency_key;
   if (m.priority != 0) j["priority"] = m.priority;
+  if (m.bound) j["bound"] = bound_json(*m.bound);
   if (!m.sweep.empty()) {
     j["sweep"] = sweep_json(m.sweep);
   } else {
@@ -232,6 +236,24 @@ std::vector<double> read_coefficients(const json& v, const std::string& field) {
   return out;
 }
 
+bool is_qf_name(const std::string& key) {
+  return key.size() == 3 && key.starts_with("QF") && key[2] >= '1' && key[2] <= '9';
+}
+
+Bound read_bound(JsonReader r) {
+  Bound b;
+  b.value = r.string("value");
+  if (!is_qf_name(b.value)) {
+    throw InputError(r.field("value"),
+                     "must be one of QF1..QF9, got '" + b.value.substr(0, 16) + "'");
+  }
+  b.above = r.number("above");
+  require_finite(r.field("above"), b.above);
+  require_non_negative(r.field("above"), b.above);
+  r.finish();
+  return b;
+}
+
 NamedValues read_named_values(const json& v, const std::string& field, bool qf_keys) {
   if (!v.is_object())
     throw InputError(field, std::string("must be an object, got ") + v.type_name());
@@ -246,7 +268,7 @@ NamedValues read_named_values(const json& v, const std::string& field, bool qf_k
     bool ok = !key.empty() && key.size() <= kMaxIdLength;
     for (char c : key) ok = ok && is_identifier_char(c);
     if (!ok) throw InputError(name, "key must be 1..64 letters, digits or _");
-    if (qf_keys && !(key.size() == 3 && key.starts_with("QF") && key[2] >= '1' && key[2] <= '9')) {
+    if (qf_keys && !is_qf_name(key)) {
       throw InputError(name, "key must be one of QF1..QF9");
     }
     if (!it->is_number())
@@ -442,6 +464,7 @@ Message read_body(std::string_view type, JsonReader& r) {
       }
     }
     m.coefficients = read_coefficients(r.value("coefficients"), r.field("coefficients"));
+    if (r.has("bound")) m.bound = read_bound(r.object("bound"));
     return m;
   }
   if (type == type::kResult) {
@@ -495,6 +518,7 @@ Message read_body(std::string_view type, JsonReader& r) {
     if (r.has("priority")) {
       m.priority = static_cast<int>(read_integer(r, "priority", -kMaxPriority, kMaxPriority));
     }
+    if (r.has("bound")) m.bound = read_bound(r.object("bound"));
     const bool has_sets = r.has("coefficient_sets");
     const bool has_sweep = r.has("sweep");
     if (has_sets == has_sweep) {

@@ -26,6 +26,15 @@ struct Outcome {
   std::string message;   ///< why, when status is not ok
 };
 
+/// A bounded evaluation (docs/protocol.md, "Bounds"): the simulation may stop, with status
+/// bounded and the QFs' lower bounds where it stopped, as soon as `value` can no longer end
+/// at or below `above`.
+struct Bound {
+  std::string value;   ///< "QF1".."QF9"
+  double above = 0.0;  ///< finite, >= 0
+  bool operator==(const Bound&) const = default;
+};
+
 /// Coordinator → worker: evaluate `coefficients` on the case `case_hash`. `case_content` is
 /// sent with the first job of a case to each worker; later jobs carry only the hash.
 struct Job {
@@ -36,6 +45,8 @@ struct Job {
   /// Issued by the coordinator for this dispatch (kTokenLength hex digits, unguessable): the
   /// worker echoes it with the result and in its heartbeats, and nothing else is accepted.
   std::string token;
+  /// When set, a bounded evaluation: it may end as soon as the bound is passed.
+  std::optional<Bound> bound;
 };
 
 /// Worker → coordinator: the outcome of one job.
@@ -99,6 +110,8 @@ struct SubmitRequest {
   /// Its jobs are dispatched before any queued job of a lower priority; jobs of equal priority
   /// share the workers fairly between submitters. In [-kMaxPriority, kMaxPriority], default 0.
   int priority = 0;
+  /// When set, every set is a bounded evaluation with this bound (Job::bound).
+  std::optional<Bound> bound;
 };
 
 struct SubmitReply {

@@ -117,7 +117,9 @@ struct Worker::Impl {
       result.token = job.token;
       result.worker_id = id;
       try {
-        result.outcome = evaluator->evaluate(*case_content, job.coefficients);
+        result.outcome =
+            job.bound ? evaluator->evaluate_bounded(*case_content, job.coefficients, *job.bound)
+                      : evaluator->evaluate(*case_content, job.coefficients);
       } catch (const std::exception& e) {
         // A programmer error in the model must not take the worker down with it.
         result.outcome.status = sim::RunStatus::kInvalidInput;

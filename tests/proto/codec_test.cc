@@ -312,3 +312,54 @@ TEST(CaseHash, IgnoresLayoutAndKeyOrderButNotContent) {
 
 }  // namespace
 }  // namespace tcopt::proto
+
+namespace tcopt::proto {
+namespace {
+
+TEST(Codec, BoundRoundTripsOnJobsAndSubmissions) {
+  Job job{"j-3", case_hash(kCase), std::nullopt, {0.5}, kToken, Bound{"QF7", 0.0571}};
+  const Job back = round_trip(job);
+  ASSERT_TRUE(back.bound.has_value());
+  EXPECT_EQ(*back.bound, (Bound{"QF7", 0.0571}));
+  EXPECT_FALSE(round_trip(Job{"j-4", case_hash(kCase), std::nullopt, {0.5}, kToken}).bound);
+  SubmitRequest submit{kCase, {{1.0}}, {}};
+  submit.bound = Bound{"QF2", 1.0 / 3.0};
+  const SubmitRequest submitted = round_trip(submit);
+  ASSERT_TRUE(submitted.bound.has_value());
+  EXPECT_EQ(submitted.bound->above, 1.0 / 3.0);
+  EXPECT_EQ(submitted.bound->value, "QF2");
+}
+
+TEST(Codec, HostileBoundsAreRefusedNamingTheField) {
+  const json job = valid_job();
+  const json submit = json::parse(encode(SubmitRequest{kCase, {{1.0}}, {}}));
+  const std::vector<std::pair<json, std::string>> hostile = {
+      {json{{"value", "QF7"}, {"above", -0.5}}, "bound.above"},
+      {json{{"value", "QF7"}, {"above", "0.5"}}, "bound.above: must be a number"},
+      {json{{"value", "QF7"}, {"above", "nan"}}, "bound.above"},
+      {json{{"value", "QF7"}, {"above", std::numeric_limits<double>::infinity()}}, "bound.above"},
+      {json{{"value", "QF7"}}, "bound.above"},
+      {json{{"value", "QF10"}, {"above", 0.5}}, "bound.value: must be one of QF1..QF9"},
+      {json{{"value", "QF0"}, {"above", 0.5}}, "bound.value"},
+      {json{{"value", "a_mps2"}, {"above", 0.5}}, "bound.value"},
+      {json{{"value", 7}, {"above", 0.5}}, "bound.value"},
+      {json{{"value", "QF7"}, {"above", 0.5}, {"below", 0.1}}, "bound.below: unknown key"},
+      {json::array({"QF7", 0.5}), "bound: must be a JSON object"},
+      {json(0.5), "bound: must be a JSON object"},
+  };
+  for (const auto& [bound, expected] : hostile) {
+    for (json message : {job, submit}) {
+      message["bound"] = bound;
+      const std::string text = message.dump();
+      EXPECT_EQ(error_code_of(text), error_code::kInvalid) << text;
+      EXPECT_NE(error_text_of(message).find(expected), std::string::npos)
+          << text << " -> " << error_text_of(message);
+    }
+  }
+  json fine = job;
+  fine["bound"] = {{"value", "QF9"}, {"above", 0.0}};
+  EXPECT_EQ(error_text_of(fine), "accepted");
+}
+
+}  // namespace
+}  // namespace tcopt::proto
