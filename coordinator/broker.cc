@@ -539,8 +539,8 @@ struct Broker::Impl {
       if (!next) return;
       QueuedJob job = std::move(*next);
       const std::string wire_id = job_wire_id(job.id);
-      proto::Job message{wire_id, job.case_hash, std::nullopt, job.coefficients,
-                         tokens.issue(wire_id)};
+      proto::Job message{wire_id,          job.case_hash,         std::nullopt,
+                         job.coefficients, tokens.issue(wire_id), job.bound};
       const bool first_of_case = !best->known_cases.contains(job.case_hash);
       if (first_of_case) message.case_content = case_of(job.case_hash);
       const std::string routing = *best_routing;
@@ -749,7 +749,8 @@ struct Broker::Impl {
             std::raise(SIGKILL);
           };
         }
-        created = store.create_campaign(submit->case_content, sets, submit->idempotency_key, fault);
+        created = store.create_campaign(submit->case_content, sets, submit->idempotency_key, fault,
+                                        submit->bound);
       } catch (const InputError& e) {
         ++counters.refused;
         refusals.note(std::string("refused a submission: ") + proto::printable(e.what()));

@@ -99,7 +99,8 @@ CREATE TABLE IF NOT EXISTS results(
   status TEXT NOT NULL,
   outcome TEXT NOT NULL,
   worker_id TEXT NOT NULL,
-  evaluate_s REAL NOT NULL);
+  evaluate_s REAL NOT NULL,
+  bound TEXT NOT NULL DEFAULT '');
 CREATE INDEX IF NOT EXISTS results_key ON results(case_hash, coefficients, model_version);
 CREATE TABLE IF NOT EXISTS jobs(
   id INTEGER PRIMARY KEY,
@@ -112,6 +113,7 @@ CREATE TABLE IF NOT EXISTS jobs(
   result INTEGER REFERENCES results(id),
   from_store INTEGER NOT NULL DEFAULT 0,
   seq INTEGER,
+  bound TEXT NOT NULL DEFAULT '',
   UNIQUE (campaign, idx));
 -- Queued jobs by key, for completing twins: a partial index holds only the queued ones, so
 -- a result removes one entry and done jobs cost it nothing (replaces jobs_queued, which
@@ -124,6 +126,18 @@ CREATE TABLE IF NOT EXISTS submit_keys(
   campaign INTEGER NOT NULL REFERENCES campaigns(id),
   submission TEXT NOT NULL);
 )sql";
+
+/// Canonical text of a job's bound ('' for none): equal text means the same QF and equal bits
+/// of the bound, as coefficients_key.
+std::string bound_key(const std::optional<proto::Bound>& bound) {
+  return bound ? json::array({bound->value, bound->above}).dump() : std::string();
+}
+
+std::optional<proto::Bound> bound_from_key(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const json j = json::parse(text);
+  return proto::Bound{j.at(0).get<std::string>(), j.at(1).get<double>()};
+}
 
 proto::Outcome outcome_from_json(const std::string& text) {
   const json j = json::parse(text);
@@ -222,12 +236,15 @@ struct CampaignStore::Impl {
   }
 
   /// Prepared once (a submission asks once per coefficient set).
-  std::optional<std::int64_t> cached_result(const std::string& hash, const std::string& key) {
+  /// A bounded result answers only a job with the same bound; every other reusable result
+  /// (a full run, also of a bounded job whose bound was never passed) answers any job.
+  std::optional<std::int64_t> cached_result(const std::string& hash, const std::string& key,
+                                            const std::string& bound) {
     Statement& q = cached(
         "SELECT id FROM results WHERE case_hash = ?1 AND coefficients = ?2 AND "
-        "model_version = ?3 AND status NOT IN ('worker_failed', 'timeout') "
-        "ORDER BY id LIMIT 1");
-    q.bind(1, hash).bind(2, key).bind(3, model_version);
+        "model_version = ?3 AND status NOT IN ('worker_failed', 'timeout') AND "
+        "(status != 'bounded' OR bound = ?4) ORDER BY id LIMIT 1");
+    q.bind(1, hash).bind(2, key).bind(3, model_version).bind(4, bound);
     std::optional<std::int64_t> id;
     if (q.step()) id = q.integer(0);
     q.reset();
@@ -255,7 +272,15 @@ CampaignStore::CampaignStore(const std::filesystem::path& directory, std::string
   // Checkpoint the WAL every 4000 pages (16 MB) instead of 1000: the index pages a stream
   // of results touches are copied to the database file fewer times.
   impl_->exec("PRAGMA wal_autocheckpoint=4000");
-  impl_->transaction([&] { impl_->exec(kSchema); });
+  impl_->transaction([&] {
+    impl_->exec(kSchema);
+    // A store made before bounded evaluations: every job and result in it is unbounded.
+    Statement columns(impl_->db, "SELECT 1 FROM pragma_table_info('jobs') WHERE name = 'bound'");
+    if (!columns.step()) {
+      impl_->exec("ALTER TABLE jobs ADD COLUMN bound TEXT NOT NULL DEFAULT ''");
+      impl_->exec("ALTER TABLE results ADD COLUMN bound TEXT NOT NULL DEFAULT ''");
+    }
+  });
   Statement seq(impl_->db, "SELECT COALESCE(MAX(seq), 0) FROM jobs");
   seq.step();
   impl_->last_seq = seq.integer(0);
@@ -283,14 +308,15 @@ std::string CampaignStore::dispatch_secret() {
 
 CampaignCreated CampaignStore::create_campaign(
     const nlohmann::json& case_content, const std::vector<std::vector<double>>& coefficient_sets,
-    const std::string& idempotency_key, const std::function<void()>& before_commit) {
+    const std::string& idempotency_key, const std::function<void()>& before_commit,
+    const std::optional<proto::Bound>& bound) {
   CampaignCreated created;
   created.case_hash = proto::case_hash(case_content);
-  // What the key stands for: the case and every set, bit for bit.
-  const std::string submission =
-      idempotency_key.empty()
-          ? std::string()
-          : proto::case_hash(json{{"case", created.case_hash}, {"sets", coefficient_sets}});
+  const std::string bound_text = bound_key(bound);
+  // What the key stands for: the case, every set bit for bit, and the bound.
+  json what{{"case", created.case_hash}, {"sets", coefficient_sets}};
+  if (bound) what["bound"] = bound_text;
+  const std::string submission = idempotency_key.empty() ? std::string() : proto::case_hash(what);
   impl_->transaction([&] {
     sqlite3* db = impl_->db;
     if (!idempotency_key.empty()) {
@@ -329,29 +355,29 @@ CampaignCreated CampaignStore::create_campaign(
           .run();
     }
     Statement queued(db,
-                     "INSERT INTO jobs(campaign, idx, case_hash, coefficients, state) "
-                     "VALUES (?1, ?2, ?3, ?4, 'queued')");
+                     "INSERT INTO jobs(campaign, idx, case_hash, coefficients, state, bound) "
+                     "VALUES (?1, ?2, ?3, ?4, 'queued', ?5)");
     Statement done(db,
                    "INSERT INTO jobs(campaign, idx, case_hash, coefficients, state, result, "
-                   "from_store, seq) VALUES (?1, ?2, ?3, ?4, 'done', ?5, 1, ?6)");
+                   "from_store, seq, bound) VALUES (?1, ?2, ?3, ?4, 'done', ?5, 1, ?6, ?7)");
     for (std::size_t i = 0; i < coefficient_sets.size(); ++i) {
       const std::string key = coefficients_key(coefficient_sets[i]);
       const auto index = static_cast<std::int64_t>(i);
-      if (const auto result = impl_->cached_result(created.case_hash, key)) {
+      if (const auto result = impl_->cached_result(created.case_hash, key, bound_text)) {
         done.bind(1, created.campaign).bind(2, index).bind(3, created.case_hash).bind(4, key);
-        done.bind(5, *result).bind(6, impl_->last_seq + 1).run();
+        done.bind(5, *result).bind(6, impl_->last_seq + 1).bind(7, bound_text).run();
         ++impl_->last_seq;
         ++created.from_store;
       } else {
         queued.bind(1, created.campaign).bind(2, index).bind(3, created.case_hash).bind(4, key);
-        queued.run();
-        created.queued.push_back({sqlite3_last_insert_rowid(db),
-                                  created.campaign,
-                                  created.case_hash,
-                                  coefficient_sets[i],
-                                  0,
-                                  {},
-                                  {}});
+        queued.bind(5, bound_text).run();
+        QueuedJob job;
+        job.id = sqlite3_last_insert_rowid(db);
+        job.campaign = created.campaign;
+        job.case_hash = created.case_hash;
+        job.coefficients = coefficient_sets[i];
+        job.bound = bound;
+        created.queued.push_back(std::move(job));
       }
     }
     if (before_commit) before_commit();
@@ -369,17 +395,18 @@ std::optional<nlohmann::json> CampaignStore::case_content(const std::string& cas
 
 std::vector<QueuedJob> CampaignStore::queued_jobs() {
   Statement q(impl_->db,
-              "SELECT id, campaign, case_hash, coefficients, losses FROM jobs "
+              "SELECT id, campaign, case_hash, coefficients, losses, bound FROM jobs "
               "WHERE state = 'queued' ORDER BY id");
   std::vector<QueuedJob> jobs;
   while (q.step()) {
-    jobs.push_back({q.integer(0),
-                    q.integer(1),
-                    q.text(2),
-                    coefficients_from_key(q.text(3)),
-                    static_cast<int>(q.integer(4)),
-                    {},
-                    {}});
+    QueuedJob job;
+    job.id = q.integer(0);
+    job.campaign = q.integer(1);
+    job.case_hash = q.text(2);
+    job.coefficients = coefficients_from_key(q.text(3));
+    job.losses = static_cast<int>(q.integer(4));
+    job.bound = bound_from_key(q.text(5));
+    jobs.push_back(std::move(job));
   }
   return jobs;
 }
@@ -387,28 +414,32 @@ std::vector<QueuedJob> CampaignStore::queued_jobs() {
 std::vector<std::int64_t> CampaignStore::Impl::complete_one(const Completion& c) {
   std::vector<std::int64_t> completed;
   Statement& job =
-      cached("SELECT case_hash, coefficients FROM jobs WHERE id = ?1 AND state = 'queued'");
+      cached("SELECT case_hash, coefficients, bound FROM jobs WHERE id = ?1 AND state = 'queued'");
   job.bind(1, c.job_id);
   if (!job.step()) return completed;
   const std::string hash = job.text(0);
   const std::string key = job.text(1);
+  const std::string bound = job.text(2);
   job.reset();
   Statement& insert = cached(
       "INSERT INTO results(case_hash, coefficients, model_version, status, outcome, "
-      "worker_id, evaluate_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+      "worker_id, evaluate_s, bound) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   insert.bind(1, hash).bind(2, key).bind(3, model_version);
   insert.bind(4, std::string(sim::to_string(c.outcome.status)));
   insert.bind(5, proto::encode_outcome(c.outcome)).bind(6, c.worker_id).bind(7, c.evaluate_s);
-  insert.run();
+  insert.bind(8, bound).run();
   const std::int64_t result = sqlite3_last_insert_rowid(db);
   // A worker_failed or timeout outcome belongs to this job alone: it says how the run went
   // on that machine at that time (a timeout depends on its load), not what the case gives.
   const bool share = c.outcome.status != sim::RunStatus::kWorkerFailed &&
                      c.outcome.status != sim::RunStatus::kTimeout;
+  // A bounded outcome answers only twins with the same bound; a full one answers any.
+  const bool bounded = c.outcome.status == sim::RunStatus::kBounded;
   Statement& twins = cached(
       "SELECT id, campaign FROM jobs WHERE state = 'queued' AND case_hash = ?1 AND "
-      "coefficients = ?2 AND (?3 OR id = ?4) ORDER BY id");
+      "coefficients = ?2 AND ((?3 AND (NOT ?5 OR bound = ?6)) OR id = ?4) ORDER BY id");
   twins.bind(1, hash).bind(2, key).bind(3, std::int64_t{share}).bind(4, c.job_id);
+  twins.bind(5, std::int64_t{bounded}).bind(6, bound);
   while (twins.step()) {
     completed.push_back(twins.integer(0));
     newly_done.emplace_back(twins.integer(1), 1);

@@ -23,6 +23,8 @@ struct QueuedJob {
   std::string case_hash;
   std::vector<double> coefficients;
   int losses = 0;  ///< times a worker was lost while holding this job
+  /// A bounded evaluation's bound, sent with the job (proto::Job::bound).
+  std::optional<proto::Bound> bound;
   // The scheduler's, not stored:
   /// When the scheduler last queued it.
   std::chrono::steady_clock::time_point queued_at{};
@@ -54,7 +56,9 @@ struct CampaignCreated {
 /// that were not done. Results are cached on (case hash, coefficients bit for bit, model
 /// version): a job identical to an earlier one is done at submission without running.
 /// `worker_failed` and `timeout` outcomes are recorded but never reused (they depend on the
-/// machine, not on the case).
+/// machine, not on the case). A job may carry a bound (proto::Bound, stored with it): a
+/// `bounded` outcome is reused only for a job with the same bound, bit for bit; every other
+/// reusable outcome (a full run, of a bounded job too) answers a job with any bound or none.
 ///
 /// Only the coordinator process opens the store; one CampaignStore per database.
 class CampaignStore {
@@ -72,11 +76,12 @@ class CampaignStore {
   /// A non-empty `idempotency_key` seen before returns that campaign (`repeated`) and adds
   /// nothing; given with another case or number of sets, it is an InputError.
   /// `before_commit` (fault injection for tests) runs inside the transaction, after every
-  /// row is written and before COMMIT.
+  /// row is written and before COMMIT. `bound`, when set, is every job's bound.
   CampaignCreated create_campaign(const nlohmann::json& case_content,
                                   const std::vector<std::vector<double>>& coefficient_sets,
                                   const std::string& idempotency_key = "",
-                                  const std::function<void()>& before_commit = {});
+                                  const std::function<void()>& before_commit = {},
+                                  const std::optional<proto::Bound>& bound = std::nullopt);
 
   /// Content of a stored case; nullopt when the hash is unknown.
   std::optional<nlohmann::json> case_content(const std::string& case_hash);

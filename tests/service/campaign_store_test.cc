@@ -234,3 +234,107 @@ TEST(CampaignStore, CompletedResultSurvivesSigkillAndUnfinishedJobsRequeue) {
 
 }  // namespace
 }  // namespace tcopt::coordinator
+
+namespace tcopt::coordinator {
+namespace {
+
+proto::Outcome bounded_outcome(double lower_bound) {
+  proto::Outcome o;
+  o.status = sim::RunStatus::kBounded;
+  o.qf = {{"QF7", lower_bound}};
+  o.message = "QF7 is at least ...";
+  return o;
+}
+
+TEST(CampaignStore, BoundedResultIsReusedOnlyForTheSameBound) {
+  const auto dir = test_support::fresh_dir("store_bounded_reuse");
+  const proto::Bound bound{"QF7", 0.06};
+  {
+    CampaignStore store(dir, "m1");
+    const auto c = store.create_campaign(kCase, {{1.0}}, "", {}, bound);
+    ASSERT_EQ(c.queued.size(), 1u);
+    ASSERT_TRUE(c.queued[0].bound.has_value());
+    EXPECT_EQ(*c.queued[0].bound, bound);
+    store.complete_job(c.queued[0].id, bounded_outcome(0.061), "w1", 0.1);
+  }
+  CampaignStore store(dir, "m1");  // reopened: the bound is on disk
+  // The same bound, bit for bit: answered from the store.
+  const auto same = store.create_campaign(kCase, {{1.0}}, "", {}, bound);
+  EXPECT_EQ(same.from_store, 1);
+  EXPECT_EQ(store.results(same.campaign, 0)->results[0].outcome.status, sim::RunStatus::kBounded);
+  // No bound, another bound, another QF: a bounded outcome answers none of them.
+  const double next_above = std::nextafter(0.06, 1.0);
+  for (const std::optional<proto::Bound>& other :
+       {std::optional<proto::Bound>{}, std::optional<proto::Bound>{proto::Bound{"QF7", next_above}},
+        std::optional<proto::Bound>{proto::Bound{"QF7", 0.03}},
+        std::optional<proto::Bound>{proto::Bound{"QF2", 0.06}}}) {
+    const auto c = store.create_campaign(kCase, {{1.0}}, "", {}, other);
+    EXPECT_EQ(c.from_store, 0) << (other ? other->value + " " + std::to_string(other->above)
+                                         : "none");
+    ASSERT_EQ(c.queued.size(), 1u);
+    EXPECT_EQ(c.queued[0].bound, other);
+  }
+}
+
+TEST(CampaignStore, FullResultAnswersAnyBoundAndBoundedOnlyItsTwins) {
+  const auto dir = test_support::fresh_dir("store_bounded_full");
+  CampaignStore store(dir, "m1");
+  const proto::Bound low{"QF7", 0.01}, high{"QF7", 0.5};
+  // Queued twins of one point: unbounded, bound low, bound high, bound low again.
+  const auto a = store.create_campaign(kCase, {{2.0}});
+  const auto b = store.create_campaign(kCase, {{2.0}}, "", {}, low);
+  const auto c = store.create_campaign(kCase, {{2.0}}, "", {}, high);
+  const auto d = store.create_campaign(kCase, {{2.0}}, "", {}, low);
+  // A bounded outcome of b completes b and d (same bound), not a or c.
+  const auto done = store.complete_job(b.queued[0].id, bounded_outcome(0.02), "w1", 0.1);
+  EXPECT_EQ(done, (std::vector<std::int64_t>{b.queued[0].id, d.queued[0].id}));
+  // A full outcome of c (its bound was not passed) completes a too.
+  const auto full = store.complete_job(c.queued[0].id, ok_outcome(0.3), "w1", 0.1);
+  EXPECT_EQ(full, (std::vector<std::int64_t>{a.queued[0].id, c.queued[0].id}));
+  // Later jobs with any bound or none are answered by the full outcome.
+  for (const std::optional<proto::Bound>& any :
+       {std::optional<proto::Bound>{}, std::optional<proto::Bound>{low},
+        std::optional<proto::Bound>{proto::Bound{"QF5", 7.0}}}) {
+    const auto e = store.create_campaign(kCase, {{2.0}}, "", {}, any);
+    EXPECT_EQ(e.from_store, 1);
+    const auto r = store.results(e.campaign, 0);
+    ASSERT_EQ(r->results.size(), 1u);
+    // With bound low both results qualify; the first stored (the bounded one) answers, and it
+    // is the outcome a run with that bound gives.
+    if (any == std::optional<proto::Bound>{low}) {
+      EXPECT_EQ(r->results[0].outcome.status, sim::RunStatus::kBounded);
+    } else {
+      EXPECT_EQ(r->results[0].outcome.status, sim::RunStatus::kOk);
+    }
+  }
+}
+
+TEST(CampaignStore, IdempotencyKeyCoversTheBound) {
+  const auto dir = test_support::fresh_dir("store_bounded_key");
+  CampaignStore store(dir, "m1");
+  const auto first = store.create_campaign(kCase, {{1.0}}, "k-1", {}, proto::Bound{"QF7", 0.1});
+  const auto again = store.create_campaign(kCase, {{1.0}}, "k-1", {}, proto::Bound{"QF7", 0.1});
+  EXPECT_TRUE(again.repeated);
+  EXPECT_EQ(again.campaign, first.campaign);
+  EXPECT_THROW(store.create_campaign(kCase, {{1.0}}, "k-1", {}, proto::Bound{"QF7", 0.2}),
+               InputError);
+  EXPECT_THROW(store.create_campaign(kCase, {{1.0}}, "k-1"), InputError);
+}
+
+TEST(CampaignStore, QueuedBoundedJobsKeepTheirBoundAcrossARestart) {
+  const auto dir = test_support::fresh_dir("store_bounded_restart");
+  {
+    CampaignStore store(dir, "m1");
+    store.create_campaign(kCase, {{1.0}, {2.0}}, "", {}, proto::Bound{"QF3", 0.25});
+    store.create_campaign(kCase, {{3.0}});
+  }
+  CampaignStore store(dir, "m1");
+  const auto queued = store.queued_jobs();
+  ASSERT_EQ(queued.size(), 3u);
+  EXPECT_EQ(queued[0].bound, (std::optional<proto::Bound>{proto::Bound{"QF3", 0.25}}));
+  EXPECT_EQ(queued[1].bound, (std::optional<proto::Bound>{proto::Bound{"QF3", 0.25}}));
+  EXPECT_FALSE(queued[2].bound.has_value());
+}
+
+}  // namespace
+}  // namespace tcopt::coordinator
