@@ -46,12 +46,13 @@ def run(tcopt, case, workers, out):
 
 def batch_costs(store):
     """Per batch (one campaign of the run's fresh store: the optimiser's batches, the
-    initial point first) the evaluation seconds of its slowest simulation and of all."""
+    initial point first) the evaluation seconds of its slowest simulation and of all, and
+    how many of its simulations stopped at their bound (status bounded)."""
     db = sqlite3.connect(os.path.join(store, "campaign.sqlite"))
     try:
         return db.execute(
-            "SELECT MAX(r.evaluate_s), SUM(r.evaluate_s) FROM jobs j JOIN results r "
-            "ON r.id = j.result GROUP BY j.campaign ORDER BY j.campaign").fetchall()
+            "SELECT MAX(r.evaluate_s), SUM(r.evaluate_s), SUM(r.status = 'bounded') FROM jobs j "
+            "JOIN results r ON r.id = j.result GROUP BY j.campaign ORDER BY j.campaign").fetchall()
     finally:
         db.close()
 
@@ -61,9 +62,11 @@ def describe_batches(costs):
     every batch's simulations run side by side) and the slowest single simulation."""
     slowest = [c[0] for c in costs]
     total = sum(c[1] for c in costs)
+    bounded = sum(c[2] or 0 for c in costs)
     return (f"{len(costs)} batches, slowest simulation per batch summed {sum(slowest):.1f} s "
-            f"of {total:.1f} s evaluated, longest simulation {max(slowest):.1f} s "
-            f"({100 * max(slowest) / total:.0f} %)")
+            f"of {total:.1f} s evaluated (modelled 1 -> 2 workers {total / sum(slowest):.2f}x), "
+            f"longest simulation {max(slowest):.1f} s ({100 * max(slowest) / total:.0f} %), "
+            f"{bounded} stopped at their bound")
 
 
 def main(argv):
@@ -140,7 +143,7 @@ def main(argv):
     if ("parallel_powell", 1) in results and ("parallel_powell", 2) in results:
         q1 = results[("parallel_powell", 1)][1]["optimum"]["objectives"][0]
         q2 = results[("parallel_powell", 2)][1]["optimum"]["objectives"][0]
-        print(f"default (parallel_powell, P = workers) 1 -> 2 workers: QF7 {q1:.6g} -> {q2:.6g}")
+        print(f"default (parallel_powell, P = max(2, workers)) 1 -> 2 workers: QF7 {q1:.6g} -> {q2:.6g}")
     if ("powell", 1) in results and ("parallel_powell", 2) in results:
         t1, o1 = results[("powell", 1)]
         t2, o2 = results[("parallel_powell", 2)]

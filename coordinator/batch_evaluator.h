@@ -22,6 +22,14 @@ struct Evaluation {
   double evaluate_s = 0.0;  ///< the worker's wall time for it (0 from the store)
 };
 
+/// A bounded batch's bound (docs/optimiser.md, "Bounded evaluations"): an evaluation may stop,
+/// status bounded, once the named QF can no longer end at or below `above`; its values are
+/// then lower bounds of the full run's.
+struct ValueBound {
+  std::string value;   ///< "QF1".."QF9"
+  double above = 0.0;  ///< finite, >= 0
+};
+
 /// The seam where work leaves the optimiser (pagmo's batch evaluator in spirit): a batch of
 /// coefficient sets for one case in, one Evaluation per set out, in the same order. The
 /// implementation decides where they run (ZeroMQ workers through the coordinator and its
@@ -30,6 +38,14 @@ class BatchEvaluator {
  public:
   virtual ~BatchEvaluator() = default;
   virtual std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& batch) = 0;
+
+  /// evaluate() with every set bounded by `bound`. This default evaluates in full: a full
+  /// result answers any bound, so an evaluator that cannot stop early is still correct.
+  virtual std::vector<Evaluation> evaluate_bounded(const std::vector<std::vector<double>>& batch,
+                                                   const ValueBound& bound) {
+    (void)bound;
+    return evaluate(batch);
+  }
 
   /// How many evaluations run at the same time (the service's worker slots): what the
   /// parallel methods take for parallel_points 0.

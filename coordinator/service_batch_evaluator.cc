@@ -119,15 +119,28 @@ std::int64_t ServiceBatchEvaluator::start(const std::vector<std::vector<double>>
   return start_many({batch}).front();
 }
 
+std::vector<Evaluation> ServiceBatchEvaluator::evaluate_bounded(
+    const std::vector<std::vector<double>>& batch, const ValueBound& bound) {
+  if (batch.empty()) return {};
+  if (impl_->options.to_job_case) return evaluate_as_cases(batch);
+  return finish(submit({batch}, &bound).front());
+}
+
 std::vector<std::int64_t> ServiceBatchEvaluator::start_many(
     const std::vector<std::vector<std::vector<double>>>& batches) {
   const bool any_empty =
       std::any_of(batches.begin(), batches.end(), [](const auto& b) { return b.empty(); });
   if (impl_->options.to_job_case || batches.empty() || any_empty)
     return BatchEvaluator::start_many(batches);
+  return submit(batches, nullptr);
+}
+
+std::vector<std::int64_t> ServiceBatchEvaluator::submit(
+    const std::vector<std::vector<std::vector<double>>>& batches, const ValueBound* bound) {
   proto::SubmitRequest request;
   request.case_content = impl_->case_content;
   if (impl_->options.priority) request.priority = impl_->options.priority();
+  if (bound) request.bound = proto::Bound{bound->value, bound->above};
   for (const auto& batch : batches) {
     for (const auto& x : batch) {
       request.coefficient_sets.push_back(

@@ -52,6 +52,10 @@ class ServiceBatchEvaluator : public BatchEvaluator {
   ~ServiceBatchEvaluator() override;
 
   std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& batch) override;
+  /// One campaign whose jobs carry the bound (proto::SubmitRequest::bound); a batch sent as
+  /// cases of their own (to_job_case) is evaluated in full.
+  std::vector<Evaluation> evaluate_bounded(const std::vector<std::vector<double>>& batch,
+                                           const ValueBound& bound) override;
   /// One campaign per started batch, submitted at once (the remote service's workers, or
   /// the embedded service's worker slots, for parallelism()).
   std::int64_t start(const std::vector<std::vector<double>>& batch) override;
@@ -73,6 +77,8 @@ class ServiceBatchEvaluator : public BatchEvaluator {
 
  private:
   std::vector<Evaluation> evaluate_as_cases(const std::vector<std::vector<double>>& batch);
+  std::vector<std::int64_t> submit(const std::vector<std::vector<std::vector<double>>>& batches,
+                                   const ValueBound* bound);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -34,7 +34,10 @@ struct LogEntry {
   std::map<std::string, double> values;
   /// The objective(s) as the optimiser saw them (the failure value for an unusable run).
   std::vector<double> objectives;
-  bool failed = false;         ///< the objective is the failure value
+  /// The objective is the failure value, or (bounded) a lower bound of the run's.
+  bool failed = false;
+  /// A bounded evaluation stopped early (status bounded): objectives hold lower bounds.
+  bool bounded = false;
   double max_violation = 0.0;  ///< largest normalised constraint violation (0 = feasible)
   double violation_sum_of_squares = 0.0;
   /// objectives[0] + penalty_weight * violation_sum_of_squares.

@@ -114,8 +114,12 @@ OptimisationResult optimise(const OptimisationProblem& problem, const OptimiserS
   const bool parallel =
       settings.algorithm == Algorithm::kParallelPowell || settings.algorithm == Algorithm::kAsyncDe;
   if (parallel) {
-    result.parallel_points = settings.parallel_points > 0 ? settings.parallel_points
-                                                          : std::max(1, evaluator.parallelism());
+    // parallel_powell takes at least 2 points per batch: one and two workers then run the
+    // same search, bit for bit (bounded evaluations balance a batch of 2 on 2 workers).
+    const int least = settings.algorithm == Algorithm::kParallelPowell ? 2 : 1;
+    result.parallel_points = settings.parallel_points > 0
+                                 ? settings.parallel_points
+                                 : std::max(least, evaluator.parallelism());
   }
   if (settings.algorithm == Algorithm::kParallelPowell) {
     OptimiserSettings resolved = settings;

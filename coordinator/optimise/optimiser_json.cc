@@ -46,6 +46,8 @@ OptimiserSettings parse_optimiser_settings(JsonReader& r, const std::string& pat
   s.starts = static_cast<int>(bounded_integer(r, "starts", s.starts, 2, 10'000));
   s.parallel_points =
       static_cast<int>(bounded_integer(r, "parallel_points", s.parallel_points, 0, 4096));
+  s.bounded_evaluations = r.boolean_or("bounded_evaluations", s.bounded_evaluations);
+  s.bound_margin = r.number_or("bound_margin", s.bound_margin);
   if (r.has("penalty")) {
     JsonReader p = r.object("penalty");
     s.penalty.initial_weight = p.number_or("initial_weight", s.penalty.initial_weight);

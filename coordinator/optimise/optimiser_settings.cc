@@ -126,8 +126,11 @@ void OptimiserSettings::validate(const std::string& prefix) const {
   if (parallel_points < 0 || parallel_points > 4096) {
     throw InputError(
         p + ".parallel_points",
-        "must be in [0, 4096] (0: the service's workers), got " + std::to_string(parallel_points));
+        "must be in [0, 4096] (0: parallel_powell max(2, the service's workers), async_de the "
+        "service's workers), got " +
+            std::to_string(parallel_points));
   }
+  require_in_range(p + ".bound_margin", bound_margin, 0.0, 1000.0);
   if (algorithm == Algorithm::kAsyncDe) {
     require_integer_at_least(p + ".population_size", population_size, 5);
     if (max_evaluations < population_size) {

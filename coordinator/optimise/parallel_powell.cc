@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <set>
 
 #include "common/util/csv_writer.h"
 
@@ -14,12 +16,27 @@ namespace {
 /// Ends the run when the evaluation budget cannot take another batch.
 struct BudgetSpent {};
 
-/// A point on the current line: x = x0 + t * d * width.
+/// A point on the current line: x = x0 + t * d * width. A censored sample is known only
+/// to lie above the bound its batch was sent with (bounded evaluations): its f is never
+/// used beyond "worse than every uncensored sample".
 struct Sample {
   double t = 0.0;
   double f = 0.0;
   std::vector<double> x;
+  bool censored = false;
 };
+
+/// The QF and weight an objective of one QF term with a positive weight bounds; nullopt for
+/// any other objective (its lower bound is not what a simulation can bound).
+std::optional<std::pair<std::string, double>> boundable(const OptimisationProblem& problem) {
+  if (problem.objectives.size() != 1) return std::nullopt;
+  const Objective& o = problem.objectives.front();
+  if (o.terms.size() != 1 || !(o.terms.front().weight > 0.0)) return std::nullopt;
+  const std::string& name = o.terms.front().value_name;
+  if (!(name.size() == 3 && name.starts_with("QF") && name[2] >= '1' && name[2] <= '9'))
+    return std::nullopt;
+  return std::pair{name, o.terms.front().weight};
+}
 
 class Search {
  public:
@@ -32,32 +49,58 @@ class Search {
         result_(result),
         n_(problem.dimension()),
         width_(n_),
-        tol_(settings.x_tolerance) {
+        tol_(settings.x_tolerance),
+        boundable_(boundable(problem)) {
     for (std::size_t i = 0; i < n_; ++i) width_[i] = problem.upper[i] - problem.lower[i];
   }
 
   void set_tag(const PointTag& tag) { tag_ = tag; }
   int evaluations() const { return result_.evaluations; }
 
-  /// The penalised value of each point, one batch; at most the budget's fresh points.
-  std::vector<double> values(std::vector<std::vector<double>> points) {
+  /// The penalised value of each point, one batch; at most the budget's fresh points (points
+  /// evaluated before cost nothing and are kept). With a bound (penalised), the batch is
+  /// bounded and `censored` says which points lie above it.
+  std::vector<double> values(std::vector<std::vector<double>> points,
+                             std::optional<double> bound = std::nullopt,
+                             std::vector<bool>* censored = nullptr) {
     const int allowed = std::min(budget_left_, scored_.remaining());
     if (allowed <= 0) throw BudgetSpent{};
-    if (static_cast<int>(points.size()) > allowed) points.resize(static_cast<std::size_t>(allowed));
+    int fresh_points = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (known_.contains(points[k])) continue;
+      if (++fresh_points > allowed) {
+        points.resize(k);
+        break;
+      }
+    }
+    std::optional<ValueBound> sent;
+    if (bound && boundable_ && *bound >= 0.0) {
+      // penalised = w * QF + r * violation >= w * QF: a QF above bound / w puts the point
+      // above the bound.
+      sent = ValueBound{boundable_->first, *bound / boundable_->second};
+    }
     std::vector<bool> fresh;
     std::vector<LogEntry> entries;
     try {
-      entries = scored_.evaluate(points, std::vector<PointTag>(points.size(), tag_), &fresh);
+      entries = scored_.evaluate(points, std::vector<PointTag>(points.size(), tag_), &fresh,
+                                 sent ? &*sent : nullptr);
     } catch (const EvaluationLimitReached&) {
       throw BudgetSpent{};
     }
     std::vector<double> out;
+    if (censored) censored->clear();
     for (std::size_t k = 0; k < entries.size(); ++k) {
       if (fresh[k]) {
         --budget_left_;
         ++result_.evaluations;
       }
+      known_.insert(points[k]);
       out.push_back(entries[k].penalised);
+      // Whether the evaluator stopped the run early or ran it in full, and whether it failed
+      // or not: above the bound it is only "worse", so the path never depends on which.
+      if (censored) {
+        censored->push_back(bound && (entries[k].failed || !(entries[k].penalised <= *bound)));
+      }
       consider(entries[k]);
       result_.entries.push_back(std::move(entries[k]));
     }
@@ -65,6 +108,7 @@ class Search {
   }
 
   double value(const std::vector<double>& x) { return values({x}).front(); }
+  bool known(const std::vector<double>& x) const { return known_.contains(x); }
 
   /// The best entry of the current outer iteration.
   const LogEntry& best() const { return best_; }
@@ -74,12 +118,18 @@ class Search {
   /// first step h; returns the best sample (t = 0: x0 itself).
   Sample line_search(const std::vector<double>& x0, double f0, const std::vector<double>& d,
                      double h) {
-    std::vector<Sample> samples{{0.0, f0, x0}};
+    std::vector<Sample> samples{{0.0, f0, x0, false}};
     const int b = settings_.parallel_points;
     std::vector<double> ts;
-    for (int j = 1; static_cast<int>(ts.size()) < b; ++j) {
-      ts.push_back(j * h);
-      if (static_cast<int>(ts.size()) < b) ts.push_back(-j * h);
+    // t = h, -h, 2h, -2h, ... until b of them are new: a point evaluated before (the start
+    // of the sweep, for Powell's step) costs nothing, so the batch still holds b new ones.
+    int new_points = 0;
+    for (int j = 1; new_points < b && j <= 4 * b; ++j) {
+      for (const double t : {j * h, -j * h}) {
+        if (new_points >= b) break;
+        ts.push_back(t);
+        if (!known(point(x0, d, t))) ++new_points;
+      }
     }
     probe(samples, x0, d, ts);
     // Extend while the best point is the outermost one on its side; a side not probed yet
@@ -108,6 +158,7 @@ class Search {
       const Sample& m = samples[best];
       const Sample& r = samples[best + 1];
       if (r.t - l.t < 2.0 * tol_) break;
+      // A censored neighbour's value is only a bound: no parabola through it.
       ts = refinement_points(samples, l, m, r, b);
       if (ts.empty()) break;
       probe(samples, x0, d, ts);
@@ -127,12 +178,22 @@ class Search {
     return x;
   }
 
+  /// Evaluates the points at `ts` as one batch, bounded (when on) by the line's best so
+  /// far plus the margin: the bound depends only on values returned.
   void probe(std::vector<Sample>& samples, const std::vector<double>& x0,
              const std::vector<double>& d, const std::vector<double>& ts) {
     std::vector<std::vector<double>> xs;
     for (double t : ts) xs.push_back(point(x0, d, t));
-    const std::vector<double> f = values(xs);
-    for (std::size_t k = 0; k < f.size(); ++k) samples.push_back({ts[k], f[k], xs[k]});
+    std::optional<double> bound;
+    if (settings_.bounded_evaluations) {
+      const double best = samples[best_index(samples)].f;
+      bound = best + settings_.bound_margin * std::abs(best);
+    }
+    std::vector<bool> censored;
+    const std::vector<double> f = values(xs, bound, &censored);
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      samples.push_back({ts[k], f[k], xs[k], bound && censored[k]});
+    }
   }
 
   static void sort(std::vector<Sample>& samples) {
@@ -140,11 +201,17 @@ class Search {
                      [](const Sample& a, const Sample& b) { return a.t < b.t; });
   }
 
-  /// Lowest value; a tie goes to the smallest |t| (stay rather than move).
+  /// Lowest value among the uncensored samples (t = 0 always is); a tie goes to the
+  /// smallest |t| (stay rather than move).
   static std::size_t best_index(const std::vector<Sample>& samples) {
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < samples.size(); ++i) {
+    std::size_t best = samples.size();
+    for (std::size_t i = 0; i < samples.size(); ++i) {
       const Sample& s = samples[i];
+      if (s.censored) continue;
+      if (best == samples.size()) {
+        best = i;
+        continue;
+      }
       const Sample& c = samples[best];
       if (s.f < c.f || (s.f == c.f && std::abs(s.t) < std::abs(c.t))) best = i;
     }
@@ -162,11 +229,12 @@ class Search {
         if (std::abs(o - t) < 0.5 * tol_) return false;
       return true;
     };
-    // The vertex of the parabola through the three points, when it opens upwards.
+    // The vertex of the parabola through the three points, when it opens upwards and both
+    // neighbours' values are known (not censored).
     const double p = (m.t - l.t) * (m.f - r.f);
     const double q = (m.t - r.t) * (m.f - l.f);
     const double denominator = 2.0 * (p - q);
-    if (denominator != 0.0) {
+    if (denominator != 0.0 && !l.censored && !r.censored) {
       const double vertex = m.t - ((m.t - l.t) * p - (m.t - r.t) * q) / denominator;
       const bool convex = (l.f - m.f) / (m.t - l.t) + (r.f - m.f) / (r.t - m.t) > 0.0;
       if (convex && std::isfinite(vertex) && fresh(vertex)) out.push_back(vertex);
@@ -202,6 +270,8 @@ class Search {
   std::size_t n_;
   std::vector<double> width_;
   double tol_;
+  std::optional<std::pair<std::string, double>> boundable_;
+  std::set<std::vector<double>> known_;  ///< every point evaluated in this run
   PointTag tag_;
   LogEntry best_;
   bool has_best_ = false;

@@ -19,8 +19,16 @@ LogEntry ScoredEvaluator::score(const Evaluation& evaluation, const PointTag& ta
   entry.message = evaluation.message;
   entry.from_store = evaluation.from_store;
   entry.values = evaluation.values;
+  // A bounded run's values are lower bounds: its objectives are their weighted sums (lower
+  // bounds too, for positive weights), and the entry counts as failed (not a result).
+  entry.bounded = evaluation.status == sim::RunStatus::kBounded;
+  Evaluation as_finished = evaluation;
+  if (entry.bounded) {
+    entry.failed = true;
+    as_finished.status = sim::RunStatus::kOk;
+  }
   for (const Objective& objective : problem_.objectives) {
-    const ObjectiveValue value = objective.evaluate(evaluation);
+    const ObjectiveValue value = objective.evaluate(as_finished);
     entry.objectives.push_back(value.value);
     if (value.failed && !entry.failed) {
       entry.failed = true;
@@ -109,7 +117,8 @@ std::vector<LogEntry> ScoredEvaluator::entries_of(const std::vector<std::vector<
 
 std::vector<LogEntry> ScoredEvaluator::evaluate(const std::vector<std::vector<double>>& batch,
                                                 const std::vector<PointTag>& tags,
-                                                std::vector<bool>* fresh_out) {
+                                                std::vector<bool>* fresh_out,
+                                                const ValueBound* bound) {
   const std::vector<std::size_t> fresh = new_points(batch, tags);
   if (!fresh.empty()) {
     std::vector<std::vector<double>> request;
@@ -119,7 +128,8 @@ std::vector<LogEntry> ScoredEvaluator::evaluate(const std::vector<std::vector<do
       request.push_back(batch[i]);
       request_tags.push_back(tags[i]);
     }
-    std::vector<Evaluation> results = evaluator_.evaluate(request);
+    std::vector<Evaluation> results =
+        bound ? evaluator_.evaluate_bounded(request, *bound) : evaluator_.evaluate(request);
     used_ += static_cast<int>(request.size());
     log_results(request, results, request_tags);
   }

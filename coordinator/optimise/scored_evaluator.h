@@ -34,9 +34,13 @@ class ScoredEvaluator {
   /// would exceed the limit, std::runtime_error if the BatchEvaluator breaks its contract.
   /// If `fresh` is given, (*fresh)[i] tells whether point i cost an evaluation (the first
   /// occurrence of a point not evaluated before).
+  /// With `bound`, the new points are a bounded batch (BatchEvaluator::evaluate_bounded): an
+  /// entry may come back `bounded` (failed, its objectives lower bounds). A point answered
+  /// from memory keeps the entry it got, whatever the bound now.
   std::vector<LogEntry> evaluate(const std::vector<std::vector<double>>& batch,
                                  const std::vector<PointTag>& tags,
-                                 std::vector<bool>* fresh = nullptr);
+                                 std::vector<bool>* fresh = nullptr,
+                                 const ValueBound* bound = nullptr);
 
   /// Asynchronous use (one batch in evaluation while others are): start() checks and
   /// submits the batch's new points at once, counting them against the limit then (throws
