@@ -241,3 +241,38 @@ TEST(OptimiseCommand, BadOptionsAndCasesExitTwo) {
 
 }  // namespace
 }  // namespace tcopt
+
+namespace tcopt {
+namespace {
+
+// The default method with one and with two local workers: parallel_points 0 is 2 either way,
+// so the two runs are the same search, evaluation for evaluation and bit for bit, with the
+// probes above their batch's bound stopped early by the workers (status bounded).
+TEST(OptimiseCommand, DefaultMethodGivesTheSameRunOnOneAndTwoWorkers) {
+  nlohmann::json c =
+      nlohmann::json::parse(std::ifstream(source_path("tests/data/short-route-optimise.json")));
+  c["optimisation"]["optimiser"] = {{"max_evaluations", 16}};  // the default algorithm
+  const auto dir = fresh_dir("optimise_default_workers");
+  const std::string case_file = (dir / "case.json").string();
+  std::ofstream(case_file) << c.dump();
+  std::string steps[2];
+  for (int workers : {1, 2}) {
+    const auto out = dir / ("w" + std::to_string(workers));
+    const auto run = run_tcopt("optimise " + case_file + " --workers " + std::to_string(workers) +
+                               " --no-plot --no-record --store " + (out / "store").string() +
+                               " --out " + out.string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const auto optimum = nlohmann::json::parse(std::ifstream(out / "optimum.json"));
+    EXPECT_EQ(optimum["algorithm"], "parallel_powell");
+    EXPECT_EQ(optimum["parallel_points"], 2) << workers;
+    std::ifstream file(out / "steps.csv");
+    std::stringstream text;
+    text << file.rdbuf();
+    steps[workers - 1] = text.str();
+  }
+  EXPECT_EQ(steps[0], steps[1]);
+  EXPECT_NE(steps[0].find(",bounded,"), std::string::npos) << steps[0];
+}
+
+}  // namespace
+}  // namespace tcopt
