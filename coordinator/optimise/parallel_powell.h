@@ -14,8 +14,9 @@ namespace tcopt::coordinator {
 /// `settings.parallel_points` (B) trial points per batch, inside the moving exterior
 /// penalty of `settings.penalty` (as run_moving_penalty):
 ///  - the variables are scaled by their bound widths; the directions start as the axes;
-///  - a line search from the current point brackets the minimum with B points at once
-///    (t = ±h, ±2h, ...; a best point at the end of the probed range extends it
+///  - a line search from the current point brackets the minimum with B new points at once
+///    (t = ±h, ±2h, ..., points evaluated before taken from memory and not counted among
+///    the B; a best point at the end of the probed range extends it
 ///    geometrically, B points per batch), then refines the bracket around its best point
 ///    with B points per batch (the vertex of the parabola through the best point and its
 ///    neighbours, and points splitting the larger sides), for at most two refining batches;
@@ -25,8 +26,13 @@ namespace tcopt::coordinator {
 ///    at least twice the x tolerance;
 ///  - converged when a sweep moves every variable by less than x_tolerance of its bound
 ///    width, or lowers the penalised objective by less than f_tolerance (relative).
-/// Every batch's content depends only on the values returned, never on timing: with the same
-/// B the run is deterministic. Preconditions: settings and problem validated, budget >= 1,
+///  - bounded evaluations (settings.bounded_evaluations): each batch goes out with the bound
+///    best + bound_margin * |best| (the line's best so far), sent to the evaluator when the
+///    objective is one QF of positive weight; a point above its batch's bound (stopped early
+///    or not, failed or not) is censored: never the best, no parabola through it.
+/// Every batch's content depends only on the values returned, never on timing, nor on
+/// whether the evaluator stopped the censored points early: with the same B the run is
+/// deterministic. Preconditions: settings and problem validated, budget >= 1,
 /// parallel_points >= 1; the start point has been evaluated (it is answered from memory).
 LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
                                    const OptimiserSettings& settings,
