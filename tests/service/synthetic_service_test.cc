@@ -126,3 +126,32 @@ TEST(SyntheticJobs, ThirtyTwoWorkersCompleteEveryJobExactlyOnce) {
 
 }  // namespace
 }  // namespace tcopt
+
+namespace tcopt {
+namespace {
+
+// Bounded evaluations are the simulation's (its QFs are integrals of non-negative
+// integrands): a synthetic problem's value is no running integral, so a bounded job of it is
+// answered in full, whatever the bound, with the outcome of the unbounded job bit for bit. The
+// simulation of the same case stops early under the same bound.
+TEST(SyntheticJobs, BoundedJobIsAnsweredInFull) {
+  const auto evaluator = evaluation::make_job_evaluator();
+  const auto a = test_support::paper_coefficients(0.01);
+  const auto synthetic = evaluator->prepare(synthetic_case("rosenbrock", 0.0));
+  const proto::Outcome full = evaluator->evaluate(*synthetic, a);
+  const proto::Outcome bounded =
+      evaluator->evaluate_bounded(*synthetic, a, proto::Bound{"QF7", 0.0});
+  EXPECT_EQ(bounded.status, sim::RunStatus::kOk);
+  EXPECT_EQ(bounded.qf, full.qf);
+  nlohmann::json short_run = read_json_file(test_support::source_path("cases/paper-route.json"));
+  short_run["simulation"] = {{"start_m", 40.0}, {"end_m", 60.0}};
+  const auto simulated = evaluator->prepare(short_run);
+  const proto::Outcome stopped =
+      evaluator->evaluate_bounded(*simulated, a, proto::Bound{"QF7", 0.0});
+  EXPECT_EQ(stopped.status, sim::RunStatus::kBounded) << stopped.message;
+  EXPECT_GT(stopped.qf.at("QF7"), 0.0);
+  EXPECT_LT(stopped.solver.at("reached_m"), 60.0);
+}
+
+}  // namespace
+}  // namespace tcopt
