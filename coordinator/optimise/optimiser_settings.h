@@ -107,9 +107,9 @@ struct OptimiserSettings {
   /// kParallelPowell's bounded evaluations (docs/optimiser.md, "Bounded evaluations"): each
   /// batch of a line search is sent with the bound f_best + bound_margin * |f_best| (f_best
   /// the line's best so far), and a point above it counts only as "worse than the bound".
-  /// Sent to the service only for an objective of one QF with a positive weight; a point
-  /// above the bound is censored either way, so the path is the same whether the evaluator
-  /// stops such runs early or not.
+  /// Sent only for an objective of one QF with a positive weight; then a point above the
+  /// bound is censored whether the evaluator stopped it early or not, so the path is the same
+  /// either way.
   bool bounded_evaluations = true;
   /// In [0, 1000]: the relative margin above the line's best.
   double bound_margin = 0.5;

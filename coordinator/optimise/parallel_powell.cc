@@ -97,9 +97,10 @@ class Search {
       known_.insert(points[k]);
       out.push_back(entries[k].penalised);
       // Whether the evaluator stopped the run early or ran it in full, and whether it failed
-      // or not: above the bound it is only "worse", so the path never depends on which.
+      // or not: above the bound it is only "worse", so the path never depends on which. An
+      // objective no evaluator can bound has every value used as it is.
       if (censored) {
-        censored->push_back(bound && (entries[k].failed || !(entries[k].penalised <= *bound)));
+        censored->push_back(sent && (entries[k].failed || !(entries[k].penalised <= *bound)));
       }
       consider(entries[k]);
       result_.entries.push_back(std::move(entries[k]));
@@ -192,7 +193,7 @@ class Search {
     std::vector<bool> censored;
     const std::vector<double> f = values(xs, bound, &censored);
     for (std::size_t k = 0; k < f.size(); ++k) {
-      samples.push_back({ts[k], f[k], xs[k], bound && censored[k]});
+      samples.push_back({ts[k], f[k], xs[k], censored[k]});
     }
   }
 

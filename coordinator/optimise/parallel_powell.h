@@ -28,8 +28,8 @@ namespace tcopt::coordinator {
 ///    width, or lowers the penalised objective by less than f_tolerance (relative).
 ///  - bounded evaluations (settings.bounded_evaluations): each batch goes out with the bound
 ///    best + bound_margin * |best| (the line's best so far), sent to the evaluator when the
-///    objective is one QF of positive weight; a point above its batch's bound (stopped early
-///    or not, failed or not) is censored: never the best, no parabola through it.
+///    objective is one QF of positive weight; then a point above its batch's bound (stopped
+///    early or not, failed or not) is censored: never the best, no parabola through it.
 /// Every batch's content depends only on the values returned, never on timing, nor on
 /// whether the evaluator stopped the censored points early: with the same B the run is
 /// deterministic. Preconditions: settings and problem validated, budget >= 1,
