@@ -141,9 +141,15 @@ job=$(sbatch --parsable --array=0-1 --job-name=tcopt-test-array \
   --to "tcp://127.0.0.1:$((port + 1))" --keys "$run/keys" --out "$run/sweep" --timeout-s 300 \
   >"$work/array.out" 2>&1 || fail "array: the sweep through the long-lived coordinator failed"
 check_results array "$expected_small"
+# The sweep can end before Slurm has started every task of the array (its jobs take
+# milliseconds each): wait, with a deadline, for each task to join.
 for task in 0 1; do
-  grep -q "coordinator: worker slurm-${job}-$task joined" "$run/log/coordinator.log" ||
-    fail "array: task $task of Slurm job $job never joined the coordinator"
+  join_deadline=$(($(date +%s) + 120))
+  until grep -q "coordinator: worker slurm-${job}-$task joined" "$run/log/coordinator.log"; do
+    [ "$(date +%s)" -lt "$join_deadline" ] ||
+      fail "array: task $task of Slurm job $job never joined the coordinator (waited 120 s)"
+    sleep 0.2
+  done
 done
 others=$(grep -E "coordinator: job [0-9]+ [a-z_]+ from " "$run/log/coordinator.log" |
   grep -vcE "from slurm-${job}-[01]\$" || true)
