@@ -87,12 +87,15 @@ nlohmann::json synthetic_case() {
   return c;
 }
 
-// Client A queues 30 jobs, then client B 3, while no worker is connected; then one worker
-// with one thread and no prefetch runs them one at a time, so completion order is dispatch
-// order. B's jobs must be among the first 6 dispatched (first-come first-served would put
-// them at 31-33).
-TEST(FairShare, SecondClientsSubmissionStartsWithinAFewJobs) {
-  ServiceUnderTest s("fair_share");
+/// What two clients got back: A submitted 30 jobs, then B 3 at `b_priority`, while no
+/// worker was connected; then one worker with one thread and no prefetch ran them one at a
+/// time, so completion order (seq) is dispatch order.
+struct TwoClientRun {
+  std::vector<proto::CampaignResult> a, b;
+};
+
+TwoClientRun run_two_clients(const std::string& name, int b_priority) {
+  ServiceUnderTest s(name);
   s.start_coordinator({"--prefetch", "0"});
   auto a = s.client(10.0);
   auto b = s.client(10.0);
@@ -101,50 +104,41 @@ TEST(FairShare, SecondClientsSubmissionStartsWithinAFewJobs) {
   for (int i = 0; i < 30; ++i) long_one.coefficient_sets.push_back(paper_coefficients(1e-3 * i));
   proto::SubmitRequest short_one;
   short_one.case_content = synthetic_case();
+  short_one.priority = b_priority;
   for (int i = 0; i < 3; ++i)
     short_one.coefficient_sets.push_back(paper_coefficients(-1e-3 * (i + 1)));
   const auto campaign_a = a->submit(long_one).campaign;
   const auto campaign_b = b->submit(short_one).campaign;
   s.start_worker({"--threads", "1"});
-  const auto results_a = a->wait_for_results(campaign_a, 120.0);
-  const auto results_b = b->wait_for_results(campaign_b, 120.0);
-  ASSERT_EQ(results_a.size(), 30u);
-  ASSERT_EQ(results_b.size(), 3u);
+  TwoClientRun run{a->wait_for_results(campaign_a, 120.0), b->wait_for_results(campaign_b, 120.0)};
+  EXPECT_EQ(run.a.size(), 30u);
+  EXPECT_EQ(run.b.size(), 3u);
+  return run;
+}
+
+// B's jobs, at the same priority, must be among the first 6 dispatched (first-come
+// first-served would put them at 31-33).
+TEST(FairShare, SecondClientsSubmissionStartsWithinAFewJobs) {
+  const TwoClientRun run = run_two_clients("fair_share", 0);
+  ASSERT_EQ(run.b.size(), 3u);
   std::vector<std::int64_t> seqs;  // completion order over both campaigns
-  for (const auto& r : results_a) seqs.push_back(r.seq);
-  for (const auto& r : results_b) seqs.push_back(r.seq);
+  for (const auto& r : run.a) seqs.push_back(r.seq);
+  for (const auto& r : run.b) seqs.push_back(r.seq);
   std::sort(seqs.begin(), seqs.end());
-  for (const auto& r : results_b) {
+  for (const auto& r : run.b) {
     const auto rank = std::find(seqs.begin(), seqs.end(), r.seq) - seqs.begin();
     EXPECT_LT(rank, 6) << "job " << r.index << " of the second client ran " << rank + 1 << "th";
   }
 }
 
-// Client A queues 30 jobs at the default priority, then client B 3 at priority 1, while no
-// worker is connected; one worker running one job at a time must run B's three first.
+// B's jobs at priority 1 must all run before any of A's at the default priority.
 TEST(FairShare, HigherPrioritySubmissionRunsFirst) {
-  ServiceUnderTest s("priority_share");
-  s.start_coordinator({"--prefetch", "0"});
-  auto a = s.client(10.0);
-  auto b = s.client(10.0);
-  proto::SubmitRequest long_one;
-  long_one.case_content = synthetic_case();
-  for (int i = 0; i < 30; ++i) long_one.coefficient_sets.push_back(paper_coefficients(1e-3 * i));
-  proto::SubmitRequest urgent;
-  urgent.case_content = synthetic_case();
-  urgent.priority = 1;
-  for (int i = 0; i < 3; ++i)
-    urgent.coefficient_sets.push_back(paper_coefficients(-1e-3 * (i + 1)));
-  const auto campaign_a = a->submit(long_one).campaign;
-  const auto campaign_b = b->submit(urgent).campaign;
-  s.start_worker({"--threads", "1"});
-  const auto results_a = a->wait_for_results(campaign_a, 120.0);
-  const auto results_b = b->wait_for_results(campaign_b, 120.0);
-  ASSERT_EQ(results_a.size(), 30u);
-  ASSERT_EQ(results_b.size(), 3u);
+  const TwoClientRun run = run_two_clients("priority_share", 1);
+  ASSERT_EQ(run.a.size(), 30u);
+  ASSERT_EQ(run.b.size(), 3u);
   std::int64_t last_b = 0, first_a = std::numeric_limits<std::int64_t>::max();
-  for (const auto& r : results_b) last_b = std::max(last_b, r.seq);
-  for (const auto& r : results_a) first_a = std::min(first_a, r.seq);
+  for (const auto& r : run.b) last_b = std::max(last_b, r.seq);
+  for (const auto& r : run.a) first_a = std::min(first_a, r.seq);
   EXPECT_LT(last_b, first_a) << "a job of the default-priority campaign ran before the urgent ones";
 }
 

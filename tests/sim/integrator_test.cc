@@ -117,26 +117,37 @@ TEST(IntegratorOptions, EachBadFieldIsNamed) {
   }
 }
 
-TEST(Integrator, StiffLinearSystemMatchesItsExactSolution) {
+/// The stiff linear system from (2, 0) over 10 s at tolerances 1e-8 / 1e-10 with `options`'
+/// age limits, against its exact solution y = (e^-t + e^-1000t, e^-t - e^-1000t); returns the
+/// worst error of either component at the output times (steps growing with t) and, in
+/// `statistics`, the integrator's counters.
+double worst_error_on_stiff_system(IntegratorOptions options, IntegratorStatistics* statistics) {
   StiffLinear system;
-  IntegratorOptions options;
   options.relative_tolerance = 1e-8;
   options.absolute_tolerance = 1e-10;
-  const std::vector<double> y0 = {2.0, 0.0};
-  Integrator integrator(system, y0, 0.0, options);
+  Integrator integrator(system, std::vector<double>{2.0, 0.0}, 0.0, options);
   double worst = 0.0;
   for (double t = 0.001; t <= 10.0 + 1e-12; t += 0.001 * std::ceil(t / 0.05)) {
-    ASSERT_EQ(integrator.advance_to(t).status, RunStatus::kOk);
+    const AdvanceResult step = integrator.advance_to(t);
+    EXPECT_EQ(step.status, RunStatus::kOk) << "at t = " << t;
+    if (step.status != RunStatus::kOk) return std::numeric_limits<double>::infinity();
     const double slow = std::exp(-t), fast = std::exp(-1000.0 * t);
     worst = std::max(worst, std::abs(integrator.state()[0] - (slow + fast)));
     worst = std::max(worst, std::abs(integrator.state()[1] - (slow - fast)));
   }
+  *statistics = integrator.statistics();
+  return worst;
+}
+
+TEST(Integrator, StiffLinearSystemMatchesItsExactSolution) {
+  IntegratorStatistics statistics;
+  const double worst = worst_error_on_stiff_system(IntegratorOptions{}, &statistics);
   // Local tolerance 1e-8 relative: the global error stays within a few hundred times that.
   EXPECT_LT(worst, 1e-6);
   // An explicit method is stable only for h < 2/1000 s, i.e. > 5000 steps over 10 s; BDF
   // follows the slow mode with far larger steps once the fast one has decayed.
-  EXPECT_LT(integrator.statistics().steps, 1500);
-  EXPECT_GT(integrator.statistics().rhs_evaluations, integrator.statistics().steps);
+  EXPECT_LT(statistics.steps, 1500);
+  EXPECT_GT(statistics.rhs_evaluations, statistics.steps);
 }
 
 TEST(Integrator, DampedOscillatorMatchesItsExactSolution) {
@@ -193,24 +204,15 @@ TEST(Integrator, EveryOrderLimitFollowsTheDampedOscillator) {
 TEST(Integrator, LongLivedJacobianStillFollowsTheStiffSystem) {
   long long jacobians[2] = {};
   for (int k = 0; k < 2; ++k) {
-    StiffLinear system;
     IntegratorOptions options;
-    options.relative_tolerance = 1e-8;
-    options.absolute_tolerance = 1e-10;
     if (k == 1) {
       options.jacobian_max_age_steps = 500;
       options.linear_setup_max_age_steps = 100;
     }
-    Integrator integrator(system, std::vector<double>{2.0, 0.0}, 0.0, options);
-    double worst = 0.0;
-    for (double t = 0.001; t <= 10.0 + 1e-12; t += 0.001 * std::ceil(t / 0.05)) {
-      ASSERT_EQ(integrator.advance_to(t).status, RunStatus::kOk);
-      const double slow = std::exp(-t), fast = std::exp(-1000.0 * t);
-      worst = std::max(worst, std::abs(integrator.state()[0] - (slow + fast)));
-      worst = std::max(worst, std::abs(integrator.state()[1] - (slow - fast)));
-    }
-    EXPECT_LT(worst, 1e-6) << "age limits " << options.jacobian_max_age_steps;
-    jacobians[k] = integrator.statistics().jacobian_evaluations;
+    IntegratorStatistics statistics;
+    EXPECT_LT(worst_error_on_stiff_system(options, &statistics), 1e-6)
+        << "age limits " << options.jacobian_max_age_steps;
+    jacobians[k] = statistics.jacobian_evaluations;
   }
   EXPECT_LT(jacobians[1], jacobians[0]);
 }
