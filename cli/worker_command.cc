@@ -48,6 +48,12 @@ void register_worker_command(CLI::App& app, int& exit_code) {
                   "stop when the process with this pid is no longer the parent")
       ->check(CLI::PositiveNumber)
       ->group("");
+  // Hidden: the embedded service starts its workers with its coordinator and sets 0.01, so a
+  // worker that tried before the coordinator's socket existed joins within 10 ms of it.
+  cmd->add_option("--reconnect-initial-s", options->worker.reconnect_initial_s,
+                  "first delay in s before reconnecting, in [0.01, 60]")
+      ->capture_default_str()
+      ->group("");
   cmd->add_option("--log-level", options->log_level, "trace, debug, info, warn, error, off")
       ->capture_default_str();
   cmd->callback([options, &exit_code] { exit_code = run_worker(*options); });

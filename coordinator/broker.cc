@@ -21,6 +21,7 @@
 #include "coordinator/job_deadline.h"
 #include "coordinator/latency_record.h"
 #include "coordinator/refusal_log.h"
+#include "coordinator/result_waiters.h"
 #include "coordinator/zap_handler.h"
 #include "proto/codec.h"
 #include "proto/printable.h"
@@ -46,6 +47,8 @@ constexpr std::size_t kMaxRevoked = 100000;
 constexpr auto kCommitSpacing = std::chrono::milliseconds(5);
 /// ... unless this many are waiting.
 constexpr std::size_t kMaxCommitGroup = 2000;
+/// Results requests held open at most (long poll); beyond, a request is answered at once.
+constexpr std::size_t kMaxWaitingRequests = 4096;
 
 std::string job_wire_id(std::int64_t id) { return "j" + std::to_string(id); }
 
@@ -163,6 +166,7 @@ struct Broker::Impl {
     CampaignStore::Completion completion;
   };
   std::vector<Accepted> accepted;
+  ResultWaiters waiting_requests{kMaxWaitingRequests};
   LatencyRecord dispatch_latency;   ///< from sendable (queued, a slot free) to sent
   LatencyRecord queue_wait;         ///< from queued to sent
   int commit_groups = 0;            ///< groups committed (or about to be), for fault injection
@@ -715,8 +719,10 @@ struct Broker::Impl {
 
   // ---- client API -------------------------------------------------------------------
 
-  /// `client`: the routing id of the connection the request came on.
-  proto::Message on_api_request(const std::string& client, std::string_view text) {
+  /// `client`: the routing id of the connection the request came on. nullopt: a results
+  /// request to hold open (long poll), described in `*park`, answered by answer_waiting().
+  std::optional<proto::Message> on_api_request(const std::string& client, std::string_view text,
+                                               ResultWaiters::Waiter* park) {
     proto::Message m;
     try {
       m = proto::decode(text);
@@ -784,6 +790,7 @@ struct Broker::Impl {
       s.dispatch_p99_us = dispatch_latency.quantile_us(0.99);
       s.queue_wait_p50_us = queue_wait.quantile_us(0.5);
       s.queue_wait_p99_us = queue_wait.quantile_us(0.99);
+      s.held_requests = static_cast<std::int64_t>(waiting_requests.size());
       return s;
     }
     if (auto* status = std::get_if<proto::StatusRequest>(&m)) {
@@ -799,6 +806,11 @@ struct Broker::Impl {
     if (auto* results = std::get_if<proto::ResultsRequest>(&m)) {
       auto r = store.results(results->campaign, results->after_seq, false);
       if (!r) return not_found(results->campaign);
+      if (r->results.empty() && !r->complete && results->wait_s > 0.0 && park) {
+        *park = {
+            {}, results->campaign, results->after_seq, Clock::now() + seconds(results->wait_s)};
+        return std::nullopt;
+      }
       return *r;
     }
     if (auto* progress = std::get_if<proto::ProgressReport>(&m)) {
@@ -845,14 +857,48 @@ struct Broker::Impl {
                                    "a request is one frame sent by a REQ socket"});
       return;
     }
-    proto::Message answer;
+    std::optional<proto::Message> answer;
+    ResultWaiters::Waiter park;
     try {
-      answer = on_api_request(frames[0].to_string(), frames[2].to_string_view());
+      answer = on_api_request(frames[0].to_string(), frames[2].to_string_view(), &park);
     } catch (const std::exception& e) {
       spdlog::error("coordinator: request failed: {}", proto::printable(e.what()));
       answer = proto::Error{std::string(proto::error_code::kInternal), proto::printable(e.what())};
     }
-    reply(envelope, answer);
+    if (!answer) {
+      for (const auto& frame : envelope) park.envelope.push_back(frame.to_string());
+      const std::int64_t campaign = park.campaign, after_seq = park.after_seq;
+      if (waiting_requests.park(std::move(park))) return;
+      // Too many held already: this one is answered now (empty, not complete).
+      answer = store.results(campaign, after_seq, false).value();
+    }
+    reply(envelope, *answer);
+  }
+
+  /// Answers the held results requests whose campaign has changed (results committed, or
+  /// cancelled) or whose time is up.
+  void answer_waiting() {
+    const std::set<std::int64_t> changed = store.take_changed_campaigns();
+    if (waiting_requests.size() == 0) return;
+    for (auto& w : waiting_requests.take_due(changed, Clock::now())) {
+      std::vector<zmq::message_t> envelope;
+      for (const auto& frame : w.envelope) envelope.emplace_back(frame.data(), frame.size());
+      try {
+        auto r = store.results(w.campaign, w.after_seq, false);
+        if (r) {
+          reply(envelope, *r);
+        } else {
+          reply(envelope,
+                proto::Error{std::string(proto::error_code::kNotFound),
+                             "campaign: " + std::to_string(w.campaign) + " does not exist"});
+        }
+      } catch (const std::exception& e) {
+        spdlog::error("coordinator: answering a held results request failed: {}",
+                      proto::printable(e.what()));
+        reply(envelope,
+              proto::Error{std::string(proto::error_code::kInternal), proto::printable(e.what())});
+      }
+    }
   }
 
   void read_api_messages() {
@@ -917,6 +963,8 @@ void Broker::run(const std::atomic<bool>& stop) {
   while (!stop) {
     auto wake_at = b.publisher ? std::min(next_beat, next_snapshot) : next_beat;
     if (!b.accepted.empty()) wake_at = std::min(wake_at, b.commit_due());
+    if (const auto held_until = b.waiting_requests.next_deadline())
+      wake_at = std::min(wake_at, *held_until);
     // Rounded up: a poll that returns before the commit is due would only spin.
     const auto wait = std::chrono::ceil<std::chrono::milliseconds>(
         std::max(Clock::duration::zero(), wake_at - Clock::now()));
@@ -951,6 +999,7 @@ void Broker::run(const std::atomic<bool>& stop) {
     for (const auto& routing : silent) b.lose_worker(routing, "no heartbeat");
     b.commit_when_due();
     b.expire_jobs();
+    b.answer_waiting();
     const auto now = Clock::now();
     if (now >= dispatch_from) b.dispatch();
     if (b.publisher && now >= next_snapshot) {

@@ -6,7 +6,9 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "common/util/input_error.h"
 #include "proto/case_hash.h"
@@ -176,6 +178,9 @@ struct CampaignStore::Impl {
   std::map<std::int64_t, proto::StatusReply> counts;
   /// Changes of the open transaction to `counts`, applied when it commits.
   std::vector<std::pair<std::int64_t, std::int64_t>> newly_done;  // (campaign, jobs)
+  /// Campaigns whose jobs were completed or cancelled by committed transactions since
+  /// take_changed_campaigns() last took them.
+  std::set<std::int64_t> changed;
 
   ~Impl() {
     prepared.clear();
@@ -227,6 +232,7 @@ struct CampaignStore::Impl {
 
   void apply_newly_done() {
     for (const auto& [campaign, n] : newly_done) {
+      changed.insert(campaign);
       if (auto it = counts.find(campaign); it != counts.end()) {
         it->second.queued -= n;
         it->second.done += n;
@@ -505,8 +511,14 @@ std::optional<std::vector<std::int64_t>> CampaignStore::cancel_campaign(
       Statement(impl_->db, "UPDATE jobs SET state = 'cancelled' WHERE id = ?1").bind(1, id).run();
     }
     impl_->counts.erase(campaign);  // read again on the next status
+    // Marked before the commit: were it rolled back, a waiting client only asks once more.
+    impl_->changed.insert(campaign);
     return ids;
   });
+}
+
+std::set<std::int64_t> CampaignStore::take_changed_campaigns() {
+  return std::exchange(impl_->changed, {});
 }
 
 std::optional<proto::StatusReply> CampaignStore::status(std::int64_t campaign) {

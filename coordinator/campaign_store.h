@@ -117,6 +117,10 @@ class CampaignStore {
   std::optional<std::vector<std::int64_t>> cancel_campaign(
       std::int64_t campaign, const std::set<std::int64_t>& running = {});
 
+  /// The campaigns with jobs completed or cancelled since the last call (committed changes
+  /// only): whose waiting results requests may now be answered.
+  std::set<std::int64_t> take_changed_campaigns();
+
   /// Job counts of a campaign; `running` is left 0 (the scheduler knows it). Counted once,
   /// then kept up to date in memory by each committed change.
   std::optional<proto::StatusReply> status(std::int64_t campaign);

@@ -74,7 +74,7 @@ LocalService::LocalService(LocalServiceOptions o) {
     workers_.emplace_back(
         std::vector<std::string>{binary, "worker", "--connect", worker_endpoint, "--threads",
                                  std::to_string(o.threads_per_worker), "--log-level", o.log_level,
-                                 "--exit-with-parent", parent});
+                                 "--exit-with-parent", parent, "--reconnect-initial-s", "0.01"});
   }
   // Ready when the coordinator answers and every worker has joined.
   ServiceClient client(api_endpoint_, {}, 1.0);

@@ -49,12 +49,17 @@ struct ServiceBatchEvaluator::Impl {
   std::int64_t next_ticket = 1;
   double evaluate_s = 0.0;
 
-  /// One results request: whatever the campaign completed since the last one.
-  /// True when the page was full (more are waiting now).
-  bool poll(std::int64_t campaign, Received& r) {
-    auto page = client->results(campaign, r.cursor);
+  /// One results request: whatever the campaign completed since the last one, the reply
+  /// held by the coordinator up to `wait_s` until something came in (long poll). True when
+  /// it brought results or the wait was used up: asking again at once is then right.
+  bool poll(std::int64_t campaign, Received& r, double wait_s = 0.0) {
+    const auto asked = std::chrono::steady_clock::now();
+    auto page = client->results(campaign, r.cursor, wait_s);
     r.cursor = page.next_seq;
-    const bool full = page.results.size() >= proto::kMaxResultsPerReply;
+    const bool answered =
+        !page.results.empty() ||
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count() >=
+            0.5 * wait_s;
     for (auto& result : page.results) {
       const std::int64_t index = result.index;
       if (index >= r.sets) {
@@ -67,7 +72,7 @@ struct ServiceBatchEvaluator::Impl {
       }
     }
     r.complete = page.complete;
-    return full;
+    return answered;
   }
 
   std::int64_t arrived(const Started& s, const Received& r) const {
@@ -185,7 +190,7 @@ std::vector<Evaluation> ServiceBatchEvaluator::finish(std::int64_t ticket) {
   if (impl_->options.progress) line = std::make_unique<ProgressLine>("evaluations");
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration<double>(impl_->options.batch_timeout_s);
-  bool asked = false;
+  bool unanswered = false;
   for (;;) {
     const std::int64_t n = impl_->arrived(s, r);
     if (line) line->update(n, size);
@@ -195,10 +200,12 @@ std::vector<Evaluation> ServiceBatchEvaluator::finish(std::int64_t ticket) {
                                std::to_string(impl_->options.batch_timeout_s) + " s (" +
                                std::to_string(n) + " of " + std::to_string(size) + " results)");
     }
-    // Unless a full page said more are waiting, the rest are still being computed: asking
-    // again at once would only cost the coordinator's loop.
-    if (asked) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    asked = !impl_->poll(s.campaign, r);
+    // The coordinator holds each request until a result comes in; one it did not hold (it
+    // holds a limited number) came back empty at once: pause before the next.
+    if (unanswered) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const double left_s =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    unanswered = !impl_->poll(s.campaign, r, std::clamp(left_s, 0.0, ServiceClient::kResultsWaitS));
   }
   std::vector<Evaluation> out(batch.size());
   for (std::size_t i = 0; i < batch.size(); ++i) {

@@ -3,6 +3,7 @@
 #include <sodium.h>
 #include <zmq.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <optional>
@@ -26,6 +27,10 @@ struct ServiceClient::Impl {
   void connect() {
     socket = std::make_unique<zmq::socket_t>(context, zmq::socket_type::req);
     transport::apply_common_options(*socket);
+    // A request sent before the coordinator's socket exists (a service starting with its
+    // client) goes out within 10 ms of it, not libzmq's 100 ms; failed tries back off to 1 s.
+    socket->set(zmq::sockopt::reconnect_ivl, 10);
+    socket->set(zmq::sockopt::reconnect_ivl_max, 1000);
     transport::apply_client_keys(*socket, keys);
     socket->connect(endpoint);
   }
@@ -62,9 +67,11 @@ struct ServiceClient::Impl {
   /// on a fresh socket, each attempt waiting longer (1 s doubling to 8 s) after a pause
   /// (0.1 s doubling to 2 s), until `timeout_s` has passed in all. Every request is safe to
   /// repeat: reads are, and a submission carries an idempotency key.
-  std::string exchange(const std::string& bytes) {
-    const auto deadline = Clock::now() + seconds(timeout_s);
-    double wait_s = 1.0;
+  /// `held_s`: how long the coordinator may hold the reply on purpose (a long poll), added
+  /// to every attempt's wait and to the timeout.
+  std::string exchange(const std::string& bytes, double held_s = 0.0) {
+    const auto deadline = Clock::now() + seconds(timeout_s + held_s);
+    double wait_s = 1.0 + held_s;
     double pause_s = 0.1;
     int attempts = 0;
     for (;;) {
@@ -73,7 +80,7 @@ struct ServiceClient::Impl {
       if (auto reply = attempt(bytes, until)) return std::move(*reply);
       if (Clock::now() + seconds(pause_s) >= deadline) break;
       std::this_thread::sleep_for(seconds(pause_s));
-      wait_s = std::min(2.0 * wait_s, 8.0);
+      wait_s = std::min(2.0 * wait_s, 8.0 + held_s);
       pause_s = std::min(2.0 * pause_s, 2.0);
     }
     throw std::runtime_error("no reply from the coordinator at " + endpoint + " within " +
@@ -131,8 +138,14 @@ proto::SubmitReply ServiceClient::submit(const proto::SubmitRequest& r) {
 proto::StatusReply ServiceClient::status(std::int64_t campaign) {
   return expect<proto::StatusReply>(request(proto::StatusRequest{campaign}));
 }
-proto::ResultsReply ServiceClient::results(std::int64_t campaign, std::int64_t after_seq) {
-  return expect<proto::ResultsReply>(request(proto::ResultsRequest{campaign, after_seq}));
+proto::ResultsReply ServiceClient::results(std::int64_t campaign, std::int64_t after_seq,
+                                           double wait_s) {
+  wait_s = std::clamp(wait_s, 0.0, proto::kMaxResultsWaitS);
+  proto::Message reply = proto::decode(
+      impl_->exchange(proto::encode(proto::ResultsRequest{campaign, after_seq, wait_s}), wait_s));
+  if (auto* error = std::get_if<proto::Error>(&reply))
+    throw ServiceError(error->code, error->message);
+  return expect<proto::ResultsReply>(std::move(reply));
 }
 proto::CancelReply ServiceClient::cancel(std::int64_t campaign) {
   return expect<proto::CancelReply>(request(proto::CancelRequest{campaign}));
@@ -149,7 +162,12 @@ std::vector<proto::CampaignResult> ServiceClient::wait_for_results(
                             std::chrono::duration<double>(timeout_s));
   std::int64_t total = -1;
   for (;;) {
-    auto page = results(campaign, cursor);
+    const double left_s =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const auto asked = std::chrono::steady_clock::now();
+    auto page = results(campaign, cursor, std::clamp(left_s, 0.0, kResultsWaitS));
+    const double took_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
     cursor = page.next_seq;
     for (auto& r : page.results) {
       if (on_result) on_result(r);
@@ -165,10 +183,11 @@ std::vector<proto::CampaignResult> ServiceClient::wait_for_results(
                                std::to_string(timeout_s) + " s (" + std::to_string(all.size()) +
                                " results)");
     }
-    // Only a full page means more are waiting now: otherwise the rest are still being
-    // computed, and asking again at once would only cost the coordinator's loop.
-    const bool full = page.results.size() >= proto::kMaxResultsPerReply;
-    if (!full) std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
+    // The coordinator held the request until a result came in or the wait was up: ask
+    // again at once. An empty reply that came back early means it did not hold it (it
+    // holds a limited number): then wait `poll_s` before asking again.
+    if (page.results.empty() && took_s < 0.5 * kResultsWaitS)
+      std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
   }
 }
 

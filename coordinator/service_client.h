@@ -41,12 +41,21 @@ class ServiceClient {
 
   proto::SubmitReply submit(const proto::SubmitRequest& request);
   proto::StatusReply status(std::int64_t campaign);
-  proto::ResultsReply results(std::int64_t campaign, std::int64_t after_seq);
+  /// A campaign's results completed after `after_seq`. With `wait_s` > 0 (at most
+  /// proto::kMaxResultsWaitS) the coordinator may hold the reply until one comes in or
+  /// `wait_s` has passed (long poll): an empty reply then means none came.
+  proto::ResultsReply results(std::int64_t campaign, std::int64_t after_seq, double wait_s = 0.0);
   proto::CancelReply cancel(std::int64_t campaign);
 
-  /// Every result of a campaign, polling every `poll_s` until it is complete or `timeout_s`
-  /// passes (then throws). `progress`, when given, is called after each poll with
-  /// (done, total), and `on_result` with each result as it arrives.
+  /// How long wait_for_results() and the optimisers' evaluators let the coordinator hold a
+  /// results request (long poll): well inside the first attempt's 1 s more.
+  static constexpr double kResultsWaitS = 0.5;
+
+  /// Every result of a campaign, each request held by the coordinator until a result comes
+  /// in (kResultsWaitS at most), until it is complete or `timeout_s` passes (then throws).
+  /// `poll_s`: the pause before asking again when the coordinator did not hold a request.
+  /// `progress`, when given, is called after each poll with (done, total), and `on_result` with
+  /// each result as it arrives.
   std::vector<proto::CampaignResult> wait_for_results(
       std::int64_t campaign, double timeout_s, double poll_s = 0.02,
       const std::function<void(std::int64_t, std::int64_t)>& progress = {},

@@ -104,10 +104,13 @@ json body(const StatusReply& m) {
           {"dispatch_p50_us", m.dispatch_p50_us},
           {"dispatch_p99_us", m.dispatch_p99_us},
           {"queue_wait_p50_us", m.queue_wait_p50_us},
-          {"queue_wait_p99_us", m.queue_wait_p99_us}};
+          {"queue_wait_p99_us", m.queue_wait_p99_us},
+          {"held_requests", m.held_requests}};
 }
 json body(const ResultsRequest& m) {
-  return {{"campaign", m.campaign}, {"after_seq", m.after_seq}};
+  json j = {{"campaign", m.campaign}, {"after_seq", m.after_seq}};
+  if (m.wait_s > 0.0) j["wait_s"] = m.wait_s;
+  return j;
 }
 json body(const CancelRequest& m) { return {{"campaign", m.campaign}}; }
 json body(const CancelReply& m) { return {{"campaign", m.campaign}, {"cancelled", m.cancelled}}; }
@@ -579,12 +582,17 @@ Message read_body(std::string_view type, JsonReader& r) {
     m.dispatch_p99_us = read_integer(r, "dispatch_p99_us", 0, kMaxCount);
     m.queue_wait_p50_us = read_integer(r, "queue_wait_p50_us", 0, kMaxCount);
     m.queue_wait_p99_us = read_integer(r, "queue_wait_p99_us", 0, kMaxCount);
+    if (r.has("held_requests")) m.held_requests = read_integer(r, "held_requests", 0, kMaxCount);
     return m;
   }
   if (type == type::kResults) {
     ResultsRequest m;
     m.campaign = read_integer(r, "campaign", 1, kMaxCount);
     m.after_seq = read_integer(r, "after_seq", 0, kMaxCount);
+    if (r.has("wait_s")) {
+      m.wait_s = r.number("wait_s");
+      require_in_range(r.field("wait_s"), m.wait_s, 0.0, kMaxResultsWaitS);
+    }
     return m;
   }
   if (type == type::kResultsReply) {

@@ -149,12 +149,17 @@ struct StatusReply {
   std::int64_t dispatch_p99_us = 0;
   std::int64_t queue_wait_p50_us = 0;
   std::int64_t queue_wait_p99_us = 0;
+  std::int64_t held_requests = 0;  ///< results requests held open now (long poll)
 };
 
 /// Results completed after the completion sequence number `after_seq` (0: all).
 struct ResultsRequest {
   std::int64_t campaign = 0;
   std::int64_t after_seq = 0;
+  /// Long poll: when nothing newer than `after_seq` is in yet and the campaign is not
+  /// complete, the coordinator holds the reply until a result comes in or this many seconds
+  /// have passed, in [0, kMaxResultsWaitS]. 0 (the default): reply at once.
+  double wait_s = 0.0;
 };
 
 /// One completed job of a campaign.

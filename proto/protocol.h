@@ -34,6 +34,8 @@ inline constexpr int kMaxSlots = 256;                       ///< jobs a worker m
 inline constexpr std::size_t kMaxHeartbeatJobs = 512;       ///< job ids in one heartbeat
 /// Results per results_reply (about 300 bytes each): more come with the next request.
 inline constexpr std::size_t kMaxResultsPerReply = 1000;
+/// The longest a results request may ask the coordinator to hold its reply (long poll).
+inline constexpr double kMaxResultsWaitS = 10.0;
 /// Points in one progress report, and samples of its best shape.
 inline constexpr std::size_t kMaxProgressPoints = 1000;
 inline constexpr std::size_t kMaxShapeSamples = 1000;

@@ -218,6 +218,25 @@ TEST(Codec, SubmitPriorityMustBeAnIntegerInRange) {
   EXPECT_EQ(std::get<SubmitRequest>(decode(s.dump())).priority, kMaxPriority);
 }
 
+TEST(Codec, ResultsWaitIsSecondsInRange) {
+  ResultsRequest held{6, 10, 0.25};
+  EXPECT_EQ(round_trip(held).wait_s, 0.25);
+  // Without a wait the request is the one older clients send.
+  EXPECT_FALSE(json::parse(encode(ResultsRequest{6, 10})).contains("wait_s"));
+  json r = json::parse(encode(held));
+  for (const json& bad :
+       {json(-0.1), json(kMaxResultsWaitS * 1.001), json("1"), json(nullptr), json(1e300)}) {
+    r["wait_s"] = bad;
+    EXPECT_NE(error_text_of(r).find("wait_s"), std::string::npos)
+        << bad << ": " << error_text_of(r);
+  }
+  r["wait_s"] = kMaxResultsWaitS;
+  EXPECT_EQ(std::get<ResultsRequest>(decode(r.dump())).wait_s, kMaxResultsWaitS);
+  StatusReply status;
+  status.held_requests = 3;
+  EXPECT_EQ(round_trip(status).held_requests, 3);
+}
+
 TEST(Codec, SubmitNeedsExactlyOneOfSetsAndSweep) {
   json s = json::parse(encode(SubmitRequest{kCase, {{1.0}}, {}}));
   s["sweep"] = {{{"from", 0.0}, {"to", 1.0}, {"count", 2}}};
