@@ -81,11 +81,13 @@ class Client:
         self._socket = None
         return None
 
-    def request(self, message):
-        """Sends one message (a dict without 'protocol') and returns the reply dict."""
+    def request(self, message, held_s=0.0):
+        """Sends one message (a dict without 'protocol') and returns the reply dict.
+        `held_s`: how long the coordinator may hold the reply on purpose (a results request's
+        wait_s), added to each attempt's wait and to the timeout."""
         text = json.dumps(dict(message, protocol=PROTOCOL_VERSION))
-        deadline = time.monotonic() + self._timeout_s
-        wait_s, pause_s, attempts = 1.0, 0.1, 0
+        deadline = time.monotonic() + self._timeout_s + held_s
+        wait_s, pause_s, attempts = 1.0 + held_s, 0.1, 0
         while True:
             attempts += 1
             answer = self._attempt(text, min(wait_s, deadline - time.monotonic()))
@@ -95,7 +97,7 @@ class Client:
                 raise TimeoutError(f"no reply from {self._endpoint} within {self._timeout_s} s "
                                    f"({attempts} attempt(s))")
             time.sleep(pause_s)
-            wait_s, pause_s = min(2 * wait_s, 8.0), min(2 * pause_s, 2.0)
+            wait_s, pause_s = min(2 * wait_s, 8.0 + held_s), min(2 * pause_s, 2.0)
         reply = json.loads(answer)
         if reply.get("type") == "error":
             raise ServiceError(reply["code"], reply["message"])
@@ -124,21 +126,28 @@ class Client:
     def cancel(self, campaign):
         return self.request({"type": "cancel", "campaign": int(campaign)})
 
-    def results(self, campaign, after_seq=0):
-        return self.request({"type": "results", "campaign": int(campaign),
-                             "after_seq": int(after_seq)})
+    def results(self, campaign, after_seq=0, wait_s=0.0):
+        """Results completed after `after_seq`. With `wait_s` > 0 (s, at most 10) the
+        coordinator holds an empty reply until a result comes in or the wait is up."""
+        message = {"type": "results", "campaign": int(campaign), "after_seq": int(after_seq)}
+        if wait_s > 0:
+            message["wait_s"] = float(wait_s)
+        return self.request(message, held_s=max(0.0, float(wait_s)))
 
-    def wait_for_results(self, campaign, timeout_s=3600.0, poll_s=0.05):
-        """Every result of a campaign, sorted by index, once it is complete."""
+    def wait_for_results(self, campaign, timeout_s=3600.0, poll_s=0.05, wait_s=0.5):
+        """Every result of a campaign, sorted by index, once it is complete. Each request
+        is held by the coordinator up to `wait_s` until a result comes in (long poll); an
+        empty reply that came back early (the coordinator did not hold it) waits `poll_s`."""
         deadline = time.monotonic() + timeout_s
         collected, cursor = [], 0
         while True:
-            page = self.results(campaign, cursor)
+            asked = time.monotonic()
+            page = self.results(campaign, cursor, wait_s)
             cursor = page["next_seq"]
             collected.extend(page["results"])
             if page["complete"]:
                 return sorted(collected, key=lambda r: r["index"])
             if time.monotonic() > deadline:
                 raise TimeoutError(f"campaign {campaign} not complete after {timeout_s} s")
-            if not page["results"]:
+            if not page["results"] and time.monotonic() - asked < 0.5 * wait_s:
                 time.sleep(poll_s)
