@@ -26,6 +26,27 @@ find_package(CLI11 REQUIRED)
 find_package(SUNDIALS REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(pagmo 2.18 REQUIRED)
+# libpagmo.so runs the constructors of its CEC benchmark tables when it is loaded: about
+# 80 ms of CPU in every tcopt process, coordinator and workers too, which never run pagmo.
+# The static archive of the same Debian package (libpagmo-dev) links only the algorithms
+# used (about 7 ms at start). TBB is the archive's own dependency (libtbb-dev, required by
+# libpagmo-dev).
+get_target_property(TCOPT_PAGMO_SO Pagmo::pagmo IMPORTED_LOCATION_NONE)
+get_filename_component(TCOPT_PAGMO_DIR "${TCOPT_PAGMO_SO}" DIRECTORY)
+if(EXISTS "${TCOPT_PAGMO_DIR}/libpagmo.a")
+  find_package(TBB REQUIRED)
+  get_target_property(TCOPT_PAGMO_INCLUDE Pagmo::pagmo INTERFACE_INCLUDE_DIRECTORIES)
+  get_target_property(TCOPT_PAGMO_LINKS Pagmo::pagmo INTERFACE_LINK_LIBRARIES)
+  add_library(tcopt_pagmo STATIC IMPORTED)
+  set_target_properties(tcopt_pagmo PROPERTIES
+    IMPORTED_LOCATION "${TCOPT_PAGMO_DIR}/libpagmo.a"
+    INTERFACE_INCLUDE_DIRECTORIES "${TCOPT_PAGMO_INCLUDE}"
+    INTERFACE_COMPILE_FEATURES cxx_std_17
+    INTERFACE_LINK_LIBRARIES "${TCOPT_PAGMO_LINKS};TBB::tbb")
+else()
+  add_library(tcopt_pagmo INTERFACE)
+  target_link_libraries(tcopt_pagmo INTERFACE Pagmo::pagmo)
+endif()
 find_package(cppzmq REQUIRED)
 find_package(SQLite3 REQUIRED)
 

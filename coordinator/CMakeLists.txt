@@ -15,5 +15,5 @@ target_include_directories(tcopt_coordinator PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tcopt_coordinator PUBLIC tcopt_evaluation tcopt_transport tcopt_proto tcopt_common
   NLopt::nlopt cppzmq SQLite::SQLite3 spdlog::spdlog)
 # pagmo stays out of the public headers: only optimise/population*.cc include it.
-target_link_libraries(tcopt_coordinator PRIVATE Pagmo::pagmo PkgConfig::SODIUM PkgConfig::HTTPLIB)
+target_link_libraries(tcopt_coordinator PRIVATE tcopt_pagmo PkgConfig::SODIUM PkgConfig::HTTPLIB)
 
