@@ -74,6 +74,10 @@ int ChildProcess::stop(double grace_s) {
   return exit_code_;
 }
 
+void ChildProcess::terminate() {
+  if (running()) ::kill(pid_, SIGTERM);
+}
+
 void ChildProcess::kill_now() {
   if (pid_ <= 0) return;
   ::kill(pid_, SIGKILL);

@@ -26,6 +26,8 @@ class ChildProcess {
   /// SIGTERM, wait up to `grace_s`, then SIGKILL; returns the exit code (128+signal if killed,
   /// -1 if it was already reaped).
   int stop(double grace_s = 5.0);
+  /// SIGTERM without waiting: several children stopped at once then shut down side by side.
+  void terminate();
   /// SIGKILL and reap.
   void kill_now();
   /// Waits up to `timeout_s` for the child to exit by itself; its exit code, or nullopt.

@@ -99,6 +99,8 @@ LocalService::LocalService(LocalServiceOptions o) {
 }
 
 LocalService::~LocalService() {
+  // Every worker told at once, then each waited for: they shut down side by side.
+  for (auto& w : workers_) w.terminate();
   for (auto& w : workers_) w.stop(5.0);
   if (coordinator_) coordinator_->stop(5.0);
   std::error_code ignored;
