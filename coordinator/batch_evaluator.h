@@ -1,7 +1,9 @@
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -63,6 +65,13 @@ class BatchEvaluator {
   virtual std::vector<std::int64_t> start_many(
       const std::vector<std::vector<std::vector<double>>>& batches);
 
+  /// start_many() with batch i's sets bounded by bounds[i] (nullopt: in full; one entry per
+  /// batch), still one submission. The default is start_many() when no batch is bounded, and
+  /// otherwise evaluates each batch at once (evaluate_bounded for a bounded one).
+  virtual std::vector<std::int64_t> start_many_bounded(
+      const std::vector<std::vector<std::vector<double>>>& batches,
+      const std::vector<std::optional<ValueBound>>& bounds);
+
   /// True only when finish(ticket) surely returns without waiting; never blocks. An
   /// implementation that cannot tell answers false (the default for tickets it did not make).
   virtual bool ready(std::int64_t ticket) { return started_.contains(ticket); }
@@ -82,6 +91,25 @@ inline std::vector<std::int64_t> BatchEvaluator::start_many(
   std::vector<std::int64_t> tickets;
   tickets.reserve(batches.size());
   for (const auto& batch : batches) tickets.push_back(start(batch));
+  return tickets;
+}
+
+inline std::vector<std::int64_t> BatchEvaluator::start_many_bounded(
+    const std::vector<std::vector<std::vector<double>>>& batches,
+    const std::vector<std::optional<ValueBound>>& bounds) {
+  if (bounds.size() != batches.size()) {
+    throw std::invalid_argument("BatchEvaluator: " + std::to_string(bounds.size()) +
+                                " bounds for " + std::to_string(batches.size()) + " batches");
+  }
+  const bool any = std::any_of(bounds.begin(), bounds.end(), [](const auto& b) { return !!b; });
+  if (!any) return start_many(batches);
+  std::vector<std::int64_t> tickets;
+  tickets.reserve(batches.size());
+  for (std::size_t i = 0; i < batches.size(); ++i) {
+    started_.emplace(next_ticket_,
+                     bounds[i] ? evaluate_bounded(batches[i], *bounds[i]) : evaluate(batches[i]));
+    tickets.push_back(next_ticket_++);
+  }
   return tickets;
 }
 

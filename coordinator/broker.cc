@@ -755,8 +755,11 @@ struct Broker::Impl {
             std::raise(SIGKILL);
           };
         }
+        // The codec allows `bounds` only with coefficient_sets, one per set.
+        std::vector<std::optional<proto::Bound>> bounds = submit->bounds;
+        if (submit->bound) bounds.assign(sets.size(), submit->bound);
         created = store.create_campaign(submit->case_content, sets, submit->idempotency_key, fault,
-                                        submit->bound);
+                                        bounds);
       } catch (const InputError& e) {
         ++counters.refused;
         refusals.note(std::string("refused a submission: ") + proto::printable(e.what()));

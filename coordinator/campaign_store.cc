@@ -315,13 +315,25 @@ std::string CampaignStore::dispatch_secret() {
 CampaignCreated CampaignStore::create_campaign(
     const nlohmann::json& case_content, const std::vector<std::vector<double>>& coefficient_sets,
     const std::string& idempotency_key, const std::function<void()>& before_commit,
-    const std::optional<proto::Bound>& bound) {
+    const std::vector<std::optional<proto::Bound>>& bounds) {
+  if (!bounds.empty() && bounds.size() != coefficient_sets.size()) {
+    throw std::invalid_argument("create_campaign: " + std::to_string(bounds.size()) +
+                                " bounds for " + std::to_string(coefficient_sets.size()) + " sets");
+  }
   CampaignCreated created;
   created.case_hash = proto::case_hash(case_content);
-  const std::string bound_text = bound_key(bound);
-  // What the key stands for: the case, every set bit for bit, and the bound.
+  std::vector<std::string> bound_texts(coefficient_sets.size());
+  for (std::size_t i = 0; i < bounds.size(); ++i) bound_texts[i] = bound_key(bounds[i]);
+  // What the key stands for: the case, every set bit for bit, and the bounds. One bound for
+  // every set keeps the key such a submission had before per-set bounds.
   json what{{"case", created.case_hash}, {"sets", coefficient_sets}};
-  if (bound) what["bound"] = bound_text;
+  const bool uniform = std::all_of(bound_texts.begin(), bound_texts.end(),
+                                   [&](const std::string& t) { return t == bound_texts.front(); });
+  if (!bound_texts.empty() && uniform && !bound_texts.front().empty()) {
+    what["bound"] = bound_texts.front();
+  } else if (!uniform) {
+    what["bounds"] = bound_texts;
+  }
   const std::string submission = idempotency_key.empty() ? std::string() : proto::case_hash(what);
   impl_->transaction([&] {
     sqlite3* db = impl_->db;
@@ -369,6 +381,7 @@ CampaignCreated CampaignStore::create_campaign(
     for (std::size_t i = 0; i < coefficient_sets.size(); ++i) {
       const std::string key = coefficients_key(coefficient_sets[i]);
       const auto index = static_cast<std::int64_t>(i);
+      const std::string& bound_text = bound_texts[i];
       if (const auto result = impl_->cached_result(created.case_hash, key, bound_text)) {
         done.bind(1, created.campaign).bind(2, index).bind(3, created.case_hash).bind(4, key);
         done.bind(5, *result).bind(6, impl_->last_seq + 1).bind(7, bound_text).run();
@@ -382,7 +395,7 @@ CampaignCreated CampaignStore::create_campaign(
         job.campaign = created.campaign;
         job.case_hash = created.case_hash;
         job.coefficients = coefficient_sets[i];
-        job.bound = bound;
+        if (!bounds.empty()) job.bound = bounds[i];
         created.queued.push_back(std::move(job));
       }
     }

@@ -76,12 +76,13 @@ class CampaignStore {
   /// A non-empty `idempotency_key` seen before returns that campaign (`repeated`) and adds
   /// nothing; given with another case or number of sets, it is an InputError.
   /// `before_commit` (fault injection for tests) runs inside the transaction, after every
-  /// row is written and before COMMIT. `bound`, when set, is every job's bound.
+  /// row is written and before COMMIT. `bounds` is empty (no job bounded) or holds one entry
+  /// per set: that job's bound, nullopt for a job evaluated in full.
   CampaignCreated create_campaign(const nlohmann::json& case_content,
                                   const std::vector<std::vector<double>>& coefficient_sets,
                                   const std::string& idempotency_key = "",
                                   const std::function<void()>& before_commit = {},
-                                  const std::optional<proto::Bound>& bound = std::nullopt);
+                                  const std::vector<std::optional<proto::Bound>>& bounds = {});
 
   /// Content of a stored case; nullopt when the hash is unknown.
   std::optional<nlohmann::json> case_content(const std::string& case_hash);

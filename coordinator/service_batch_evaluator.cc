@@ -128,7 +128,7 @@ std::vector<Evaluation> ServiceBatchEvaluator::evaluate_bounded(
     const std::vector<std::vector<double>>& batch, const ValueBound& bound) {
   if (batch.empty()) return {};
   if (impl_->options.to_job_case) return evaluate_as_cases(batch);
-  return finish(submit({batch}, &bound).front());
+  return finish(submit({batch}, {bound}).front());
 }
 
 std::vector<std::int64_t> ServiceBatchEvaluator::start_many(
@@ -137,20 +137,46 @@ std::vector<std::int64_t> ServiceBatchEvaluator::start_many(
       std::any_of(batches.begin(), batches.end(), [](const auto& b) { return b.empty(); });
   if (impl_->options.to_job_case || batches.empty() || any_empty)
     return BatchEvaluator::start_many(batches);
-  return submit(batches, nullptr);
+  return submit(batches, {});
+}
+
+std::vector<std::int64_t> ServiceBatchEvaluator::start_many_bounded(
+    const std::vector<std::vector<std::vector<double>>>& batches,
+    const std::vector<std::optional<ValueBound>>& bounds) {
+  if (bounds.size() != batches.size()) {
+    throw std::invalid_argument("start_many_bounded: " + std::to_string(bounds.size()) +
+                                " bounds for " + std::to_string(batches.size()) + " batches");
+  }
+  const bool any_empty =
+      std::any_of(batches.begin(), batches.end(), [](const auto& b) { return b.empty(); });
+  if (impl_->options.to_job_case || batches.empty() || any_empty)
+    return BatchEvaluator::start_many(batches);
+  return submit(batches, bounds);
 }
 
 std::vector<std::int64_t> ServiceBatchEvaluator::submit(
-    const std::vector<std::vector<std::vector<double>>>& batches, const ValueBound* bound) {
+    const std::vector<std::vector<std::vector<double>>>& batches,
+    const std::vector<std::optional<ValueBound>>& bounds) {
   proto::SubmitRequest request;
   request.case_content = impl_->case_content;
   if (impl_->options.priority) request.priority = impl_->options.priority();
-  if (bound) request.bound = proto::Bound{bound->value, bound->above};
-  for (const auto& batch : batches) {
-    for (const auto& x : batch) {
+  std::vector<std::optional<proto::Bound>> per_set;
+  for (std::size_t b = 0; b < batches.size(); ++b) {
+    std::optional<proto::Bound> bound;
+    if (!bounds.empty() && bounds[b]) bound = proto::Bound{bounds[b]->value, bounds[b]->above};
+    for (const auto& x : batches[b]) {
       request.coefficient_sets.push_back(
           impl_->options.to_job_coefficients ? impl_->options.to_job_coefficients(x) : x);
+      per_set.push_back(bound);
     }
+  }
+  // One bound for every set (or none) is the plain `bound`; only differing ones go per set.
+  const bool uniform = std::all_of(per_set.begin(), per_set.end(),
+                                   [&](const auto& b) { return b == per_set.front(); });
+  if (uniform) {
+    request.bound = per_set.front();
+  } else {
+    request.bounds = std::move(per_set);
   }
   const auto submitted = impl_->client->submit(request);
   std::vector<std::int64_t> tickets;

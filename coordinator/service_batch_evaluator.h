@@ -64,6 +64,12 @@ class ServiceBatchEvaluator : public BatchEvaluator {
   /// the campaign's sets), so that the store makes them durable in one transaction.
   std::vector<std::int64_t> start_many(
       const std::vector<std::vector<std::vector<double>>>& batches) override;
+  /// The same one submission, each set with its batch's bound (proto::SubmitRequest::bound
+  /// when they are all equal, else per set, `bounds`); batches sent as cases of their own
+  /// (to_job_case) are evaluated in full.
+  std::vector<std::int64_t> start_many_bounded(
+      const std::vector<std::vector<std::vector<double>>>& batches,
+      const std::vector<std::optional<ValueBound>>& bounds) override;
   /// Asks the coordinator once for the campaign's new results unless they are already here.
   bool ready(std::int64_t ticket) override;
   int parallelism() override;
@@ -77,8 +83,9 @@ class ServiceBatchEvaluator : public BatchEvaluator {
 
  private:
   std::vector<Evaluation> evaluate_as_cases(const std::vector<std::vector<double>>& batch);
+  /// `bounds`: empty (none) or one per batch.
   std::vector<std::int64_t> submit(const std::vector<std::vector<std::vector<double>>>& batches,
-                                   const ValueBound* bound);
+                                   const std::vector<std::optional<ValueBound>>& bounds);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -71,6 +71,11 @@ json body(const SubmitRequest& m) {
   if (!m.idempotency_key.empty()) j["idempotency_key"] = m.idempotency_key;
   if (m.priority != 0) j["priority"] = m.priority;
   if (m.bound) j["bound"] = bound_json(*m.bound);
+  if (!m.bounds.empty()) {
+    json list = json::array();
+    for (const auto& b : m.bounds) list.push_back(b ? bound_json(*b) : json(nullptr));
+    j["bounds"] = list;
+  }
   if (!m.sweep.empty()) {
     j["sweep"] = sweep_json(m.sweep);
   } else {
@@ -545,6 +550,27 @@ Message read_body(std::string_view type, JsonReader& r) {
                            "has " + std::to_string(m.coefficient_sets.back().size()) +
                                " coefficients, the first set has " +
                                std::to_string(m.coefficient_sets.front().size()));
+        }
+      }
+    }
+    if (r.has("bounds")) {
+      const std::string field = r.field("bounds");
+      if (m.bound) throw InputError(field, "give at most one of 'bound' and 'bounds'");
+      if (has_sweep) throw InputError(field, "is for 'coefficient_sets', not a 'sweep'");
+      const auto& list = r.value("bounds");
+      if (!list.is_array() || list.size() != m.coefficient_sets.size()) {
+        throw InputError(field, "must be an array of one bound (or null) per coefficient set (" +
+                                    std::to_string(m.coefficient_sets.size()) + ")");
+      }
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string name = field + "[" + std::to_string(i) + "]";
+        if (list[i].is_null()) {
+          m.bounds.emplace_back();
+        } else if (list[i].is_object()) {
+          m.bounds.push_back(read_bound(JsonReader(list[i], name)));
+        } else {
+          throw InputError(
+              name, std::string("must be a bound object or null, got ") + list[i].type_name());
         }
       }
     }

@@ -112,6 +112,9 @@ struct SubmitRequest {
   int priority = 0;
   /// When set, every set is a bounded evaluation with this bound (Job::bound).
   std::optional<Bound> bound;
+  /// When non-empty, set i's own bound (nullopt: evaluated in full): one entry per coefficient
+  /// set, never with `bound` or `sweep` (the codec refuses those).
+  std::vector<std::optional<Bound>> bounds;
 };
 
 struct SubmitReply {

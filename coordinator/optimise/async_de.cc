@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <deque>
+#include <limits>
+#include <map>
+#include <optional>
 #include <random>
+
+#include "coordinator/optimise/objective_bound.h"
 
 namespace tcopt::coordinator {
 namespace {
@@ -85,18 +90,35 @@ PopulationRunResult run_async_de(const OptimisationProblem& problem,
   // submission (one store transaction instead of one per trial). Which trials share a
   // submission depends on timing; what is drawn does not.
   scored.hold_submissions(true);
+  // Bounded trials (docs/optimiser.md, "async_de"): trial k >= population is sent bounded at
+  // its slot's member's value, which is final when it is drawn (in_flight <= population: the
+  // slot's previous trial is in, its next one is drawn after this one is in). A trial above
+  // its bound, stopped or not, or failed, loses: the path never depends on whether the
+  // evaluator stopped it early. A point drawn again keeps the bound it was first sent with
+  // (its logged entry is the one that bound gave).
+  const bool bounding = settings.bounded_evaluations && objective_bound(problem, 0.0).has_value();
+  std::map<std::vector<double>, double> first_bound;
+  int stopped = 0;
   for (;;) {
     while (static_cast<long long>(pending.size()) < in_flight && next < max_trials) {
       // Trial `next` is drawn only when trials 0..next - in_flight are in (this loop runs
       // after each result): the population it sees never depends on timing.
       if (scored.remaining() <= 0) break;
       const std::vector<double> x = draw(next);
+      std::optional<ValueBound> bound;
+      double limit = std::numeric_limits<double>::infinity();
+      const Slot& member = slots[static_cast<std::size_t>(next % np)];
+      if (bounding && member.filled) {
+        bound = objective_bound(problem, member.f);
+        if (bound) limit = member.f;
+      }
       std::int64_t ticket = 0;
       try {
-        ticket = scored.start({x}, {tag});
+        ticket = scored.start({x}, {tag}, bound ? &*bound : nullptr);
       } catch (const EvaluationLimitReached&) {
         break;
       }
+      first_bound.emplace(x, limit);
       pending.push_back({next, ticket});
       ++next;
     }
@@ -105,9 +127,15 @@ PopulationRunResult run_async_de(const OptimisationProblem& problem,
     pending.pop_front();
     // Nothing more can be taken without waiting: send what was drawn meanwhile first.
     if (!scored.ready(p.ticket)) scored.flush();
-    LogEntry entry = scored.finish(p.ticket).front();
+    std::vector<bool> fresh;
+    LogEntry entry = scored.finish(p.ticket, &fresh).front();
+    stopped += fresh.front() && entry.bounded;
     Slot& slot = slots[static_cast<std::size_t>(p.k % np)];
-    if (!slot.filled || entry.penalised <= slot.f) {
+    const bool wins =
+        !slot.filled || (bounding ? !entry.failed && entry.penalised <= slot.f &&
+                                        entry.penalised <= first_bound.at(entry.coefficients)
+                                  : entry.penalised <= slot.f);
+    if (wins) {
       improvements += slot.filled;
       slot = {true, entry.coefficients, entry.penalised};
     }
@@ -119,7 +147,8 @@ PopulationRunResult run_async_de(const OptimisationProblem& problem,
   result.message = "asynchronous DE: " + std::to_string(next) + " trials (" +
                    std::to_string(in_flight) + " in evaluation at once, population " +
                    std::to_string(np) + "), " + std::to_string(improvements) +
-                   " replaced their slot's member";
+                   " replaced their slot's member" +
+                   (bounding ? ", " + std::to_string(stopped) + " stopped at their bound" : "");
   return result;
 }
 

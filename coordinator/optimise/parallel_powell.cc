@@ -9,6 +9,7 @@
 #include <set>
 
 #include "common/util/csv_writer.h"
+#include "coordinator/optimise/objective_bound.h"
 
 namespace tcopt::coordinator {
 namespace {
@@ -26,18 +27,6 @@ struct Sample {
   bool censored = false;
 };
 
-/// The QF and weight an objective of one QF term with a positive weight bounds; nullopt for
-/// any other objective (its lower bound is not what a simulation can bound).
-std::optional<std::pair<std::string, double>> boundable(const OptimisationProblem& problem) {
-  if (problem.objectives.size() != 1) return std::nullopt;
-  const Objective& o = problem.objectives.front();
-  if (o.terms.size() != 1 || !(o.terms.front().weight > 0.0)) return std::nullopt;
-  const std::string& name = o.terms.front().value_name;
-  if (!(name.size() == 3 && name.starts_with("QF") && name[2] >= '1' && name[2] <= '9'))
-    return std::nullopt;
-  return std::pair{name, o.terms.front().weight};
-}
-
 class Search {
  public:
   Search(const OptimisationProblem& problem, const OptimiserSettings& settings,
@@ -49,8 +38,7 @@ class Search {
         result_(result),
         n_(problem.dimension()),
         width_(n_),
-        tol_(settings.x_tolerance),
-        boundable_(boundable(problem)) {
+        tol_(settings.x_tolerance) {
     for (std::size_t i = 0; i < n_; ++i) width_[i] = problem.upper[i] - problem.lower[i];
   }
 
@@ -74,11 +62,7 @@ class Search {
       }
     }
     std::optional<ValueBound> sent;
-    if (bound && boundable_ && *bound >= 0.0) {
-      // penalised = w * QF + r * violation >= w * QF: a QF above bound / w puts the point
-      // above the bound.
-      sent = ValueBound{boundable_->first, *bound / boundable_->second};
-    }
+    if (bound) sent = objective_bound(problem_, *bound);
     std::vector<bool> fresh;
     std::vector<LogEntry> entries;
     try {
@@ -271,7 +255,6 @@ class Search {
   std::size_t n_;
   std::vector<double> width_;
   double tol_;
-  std::optional<std::pair<std::string, double>> boundable_;
   std::set<std::vector<double>> known_;  ///< every point evaluated in this run
   PointTag tag_;
   LogEntry best_;

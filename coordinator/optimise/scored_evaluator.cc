@@ -141,14 +141,17 @@ std::vector<LogEntry> ScoredEvaluator::evaluate(const std::vector<std::vector<do
 }
 
 std::int64_t ScoredEvaluator::start(const std::vector<std::vector<double>>& batch,
-                                    const std::vector<PointTag>& tags) {
-  Started s{batch, tags, new_points(batch, tags), 0};
+                                    const std::vector<PointTag>& tags, const ValueBound* bound) {
+  Started s{batch, tags,  new_points(batch, tags),
+            0,     false, bound ? std::optional<ValueBound>(*bound) : std::nullopt};
   std::vector<std::vector<double>> request;
   for (std::size_t i : s.fresh) request.push_back(batch[i]);
   if (!request.empty()) {
     if (holding_) {
       s.held = true;
       any_held_ = true;
+    } else if (bound) {
+      s.evaluator_ticket = evaluator_.start_many_bounded({request}, {s.bound}).front();
     } else {
       s.evaluator_ticket = evaluator_.start(request);
     }
@@ -193,14 +196,19 @@ void ScoredEvaluator::flush() {
   if (!any_held_) return;
   std::vector<Started*> held;
   std::vector<std::vector<std::vector<double>>> batches;
+  std::vector<std::optional<ValueBound>> bounds;
+  bool any_bound = false;
   for (auto& [ticket, s] : started_) {
     if (!s.held) continue;
     std::vector<std::vector<double>> request;
     for (std::size_t i : s.fresh) request.push_back(s.batch[i]);
     held.push_back(&s);
     batches.push_back(std::move(request));
+    bounds.push_back(s.bound);
+    any_bound = any_bound || s.bound.has_value();
   }
-  const std::vector<std::int64_t> tickets = evaluator_.start_many(batches);
+  const std::vector<std::int64_t> tickets =
+      any_bound ? evaluator_.start_many_bounded(batches, bounds) : evaluator_.start_many(batches);
   if (tickets.size() != held.size()) {
     throw std::runtime_error("BatchEvaluator returned " + std::to_string(tickets.size()) +
                              " tickets for " + std::to_string(held.size()) + " batches");

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -48,8 +49,11 @@ class ScoredEvaluator {
   /// returns every point's entry. Tickets must be finished in the order they were started,
   /// so the log's order never depends on timing. A point still in evaluation for an earlier
   /// ticket is not sent again: it is answered when its ticket is finished.
+  /// With `bound`, the batch's new points are a bounded batch (BatchEvaluator::
+  /// start_many_bounded), as in evaluate(); held batches keep their own bounds in the one
+  /// submission.
   std::int64_t start(const std::vector<std::vector<double>>& batch,
-                     const std::vector<PointTag>& tags);
+                     const std::vector<PointTag>& tags, const ValueBound* bound = nullptr);
   std::vector<LogEntry> finish(std::int64_t ticket, std::vector<bool>* fresh = nullptr);
 
   /// Grouped submission: while on, start() does all its bookkeeping (checks, counting,
@@ -81,6 +85,7 @@ class ScoredEvaluator {
     std::vector<std::size_t> fresh;
     std::int64_t evaluator_ticket = 0;
     bool held = false;  ///< not yet handed to the evaluator (hold_submissions)
+    std::optional<ValueBound> bound;
   };
   std::map<std::int64_t, Started> started_;
   std::map<std::vector<double>, int> in_evaluation_;  ///< points of started tickets

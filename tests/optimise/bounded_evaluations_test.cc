@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
+#include <set>
 
 #include "common/util/input_error.h"
 #include "coordinator/optimise/optimiser.h"
@@ -36,6 +39,7 @@ class StoppingEvaluator : public AnalyticBatchEvaluator {
     bounds.push_back(bound);
     std::vector<Evaluation> out = evaluate(batch);
     for (Evaluation& e : out) {
+      if (e.status != sim::RunStatus::kOk) continue;  // derailed before the bound was passed
       const double f = e.values.at(bound.value);
       if (f > bound.above) {
         e.status = sim::RunStatus::kBounded;
@@ -164,6 +168,115 @@ TEST(BoundedEvaluations, BoundMarginIsValidated) {
   }
   s.bound_margin = 0.0;
   EXPECT_NO_THROW(s.validate());
+}
+
+// async_de's bounded trials (docs/optimiser.md, "async_de"): each trial is sent bounded at its
+// slot's member's value. Whether the evaluator stops a trial above it, runs it in full, or
+// holds the trials back and takes them in one submission with a bound each, the run is the
+// same, point for point; a trial that is stopped or failed never becomes a member.
+
+/// Holds every batch until it is finished (bounded ones with their own bound), and says two
+/// results in three are in when asked, so trials drawn meanwhile are grouped.
+class DeferredStoppingEvaluator : public StoppingEvaluator {
+ public:
+  using StoppingEvaluator::StoppingEvaluator;
+  std::int64_t start(const std::vector<std::vector<double>>& batch) override {
+    return start_many({batch}).front();
+  }
+  std::vector<std::int64_t> start_many(
+      const std::vector<std::vector<std::vector<double>>>& batches) override {
+    return start_many_bounded(batches, std::vector<std::optional<ValueBound>>(batches.size()));
+  }
+  std::vector<std::int64_t> start_many_bounded(
+      const std::vector<std::vector<std::vector<double>>>& batches,
+      const std::vector<std::optional<ValueBound>>& bounds) override {
+    submissions.push_back(batches.size());
+    std::vector<std::int64_t> tickets;
+    for (std::size_t i = 0; i < batches.size(); ++i) {
+      held.emplace(next, std::pair{batches[i], bounds[i]});
+      tickets.push_back(next++);
+    }
+    return tickets;
+  }
+  std::vector<Evaluation> finish(std::int64_t ticket) override {
+    const auto [batch, bound] = held.at(ticket);
+    held.erase(ticket);
+    return bound ? evaluate_bounded(batch, *bound) : evaluate(batch);
+  }
+  bool ready(std::int64_t ticket) override { return held.contains(ticket) && ticket % 3 != 0; }
+  std::vector<std::size_t> submissions;
+
+ private:
+  std::map<std::int64_t, std::pair<std::vector<std::vector<double>>, std::optional<ValueBound>>>
+      held;
+  std::int64_t next = 1;
+};
+
+OptimiserSettings async_de_settings() {
+  OptimiserSettings s;
+  s.algorithm = Algorithm::kAsyncDe;
+  s.parallel_points = 2;
+  s.population_size = 12;
+  s.max_evaluations = 300;
+  return s;
+}
+
+TEST(BoundedEvaluations, AsyncDeStoppedAndFullRunsGiveTheSameSearch) {
+  // Part of the box derails (a failed run, its failure value), as some curves do.
+  const auto derails = [](const std::vector<double>& x) { return x[0] > 1.5; };
+  StoppingEvaluator stopping(rosenbrock_as_qf7, derails);
+  DeferredStoppingEvaluator deferred(rosenbrock_as_qf7, derails);
+  FullEvaluator full(rosenbrock_as_qf7, derails);
+  EvaluationLog stopping_log, deferred_log, full_log;
+  const OptimisationResult a =
+      optimise(qf7_rosenbrock(), async_de_settings(), stopping, stopping_log);
+  const OptimisationResult b =
+      optimise(qf7_rosenbrock(), async_de_settings(), deferred, deferred_log);
+  const OptimisationResult c = optimise(qf7_rosenbrock(), async_de_settings(), full, full_log);
+  report("async_de bounded P=2 population 12 rosenbrock", a, {1.0, 1.0});
+  // Every trial after the initial population went bounded, and many were stopped.
+  EXPECT_EQ(stopping.bounds.size(), 300u - 12u);
+  EXPECT_GT(stopping.stopped, 100);
+  EXPECT_EQ(deferred.bounds.size(), stopping.bounds.size());
+  EXPECT_EQ(deferred.stopped, stopping.stopped);
+  for (const ValueBound& bound : stopping.bounds) {
+    EXPECT_EQ(bound.value, "QF7");
+    EXPECT_TRUE(std::isfinite(bound.above));
+    EXPECT_GE(bound.above, 0.0);
+  }
+  // The bounds differ from trial to trial, and trials with different bounds shared a
+  // submission (fewer submissions than trials).
+  std::set<double> aboves;
+  for (const ValueBound& v : stopping.bounds) aboves.insert(v.above);
+  EXPECT_GT(aboves.size(), 10u);
+  EXPECT_LT(deferred.submissions.size(), 300u / 2);
+  EXPECT_EQ(stopping.points, full.points);
+  EXPECT_EQ(deferred.points, full.points);
+  EXPECT_EQ(a.best.coefficients, c.best.coefficients);
+  EXPECT_EQ(b.best.coefficients, c.best.coefficients);
+  EXPECT_EQ(a.best.objectives, c.best.objectives);
+  EXPECT_EQ(a.evaluations, 300);
+  EXPECT_FALSE(a.best.bounded);
+  EXPECT_FALSE(a.best.failed);
+  EXPECT_LT(distance(a.best.coefficients, {1.0, 1.0}), 0.2);
+  int bounded = 0;
+  for (const LogEntry& e : stopping_log.entries()) {
+    if (!e.bounded) continue;
+    ++bounded;
+    EXPECT_TRUE(e.failed);
+    EXPECT_GT(e.objectives.front(), a.best.objectives.front());
+  }
+  EXPECT_EQ(bounded, stopping.stopped);
+}
+
+TEST(BoundedEvaluations, AsyncDeOffSendsNoBounds) {
+  StoppingEvaluator stopping(rosenbrock_as_qf7);
+  OptimiserSettings s = async_de_settings();
+  s.bounded_evaluations = false;
+  EvaluationLog log;
+  (void)optimise(qf7_rosenbrock(), s, stopping, log);
+  EXPECT_TRUE(stopping.bounds.empty());
+  EXPECT_EQ(stopping.stopped, 0);
 }
 
 }  // namespace

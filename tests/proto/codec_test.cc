@@ -380,5 +380,64 @@ TEST(Codec, HostileBoundsAreRefusedNamingTheField) {
   EXPECT_EQ(error_text_of(fine), "accepted");
 }
 
+TEST(Codec, PerSetBoundsRoundTrip) {
+  SubmitRequest submit{kCase, {{1.0}, {2.0}, {3.0}}, {}};
+  submit.bounds = {Bound{"QF7", 0.0571}, std::nullopt, Bound{"QF2", 1.0 / 3.0}};
+  const SubmitRequest back = round_trip(submit);
+  EXPECT_FALSE(back.bound.has_value());
+  ASSERT_EQ(back.bounds.size(), 3u);
+  EXPECT_EQ(back.bounds[0], (std::optional<Bound>{Bound{"QF7", 0.0571}}));
+  EXPECT_FALSE(back.bounds[1].has_value());
+  EXPECT_EQ(back.bounds[2], (std::optional<Bound>{Bound{"QF2", 1.0 / 3.0}}));
+  EXPECT_TRUE(round_trip(SubmitRequest{kCase, {{1.0}}, {}}).bounds.empty());
+}
+
+TEST(Codec, HostilePerSetBoundsAreRefusedNamingTheField) {
+  const json submit = json::parse(encode(SubmitRequest{kCase, {{1.0}, {2.0}}, {}}));
+  const json good = {{"value", "QF7"}, {"above", 0.5}};
+  const std::vector<std::pair<json, std::string>> hostile = {
+      {json::array({good}),
+       "bounds: must be an array of one bound (or null) per coefficient set (2)"},
+      {json::array({good, good, good}), "bounds: must be an array of one bound"},
+      {json::array(), "bounds: must be an array of one bound"},
+      {good, "bounds: must be an array"},
+      {json(0.5), "bounds: must be an array"},
+      {json::array({good, json(0.5)}), "bounds[1]: must be a bound object or null"},
+      {json::array({json::array({"QF7", 0.5}), nullptr}), "bounds[0]: must be a bound object"},
+      {json::array({good, json{{"value", "QF7"}, {"above", -0.5}}}), "bounds[1].above"},
+      {json::array(
+           {json{{"value", "QF7"}, {"above", std::numeric_limits<double>::infinity()}}, nullptr}),
+       "bounds[0].above"},
+      {json::array({nullptr, json{{"value", "QF10"}, {"above", 0.5}}}),
+       "bounds[1].value: must be one of QF1..QF9"},
+      {json::array({json{{"value", "QF7"}}, nullptr}), "bounds[0].above"},
+      {json::array({json{{"value", "QF7"}, {"above", 0.5}, {"below", 0.1}}, nullptr}),
+       "bounds[0].below: unknown key"},
+  };
+  for (const auto& [bounds, expected] : hostile) {
+    json message = submit;
+    message["bounds"] = bounds;
+    const std::string text = message.dump();
+    EXPECT_EQ(error_code_of(text), error_code::kInvalid) << text;
+    EXPECT_NE(error_text_of(message).find(expected), std::string::npos)
+        << text << " -> " << error_text_of(message);
+  }
+  // With `bound`, or with a sweep: refused, naming `bounds`.
+  json both = submit;
+  both["bound"] = good;
+  both["bounds"] = json::array({good, nullptr});
+  EXPECT_NE(error_text_of(both).find("bounds: give at most one of 'bound' and 'bounds'"),
+            std::string::npos)
+      << error_text_of(both);
+  json sweep = json::parse(encode(SubmitRequest{kCase, {}, {{0.0, 1.0, 2}}}));
+  sweep["bounds"] = json::array({good, nullptr});
+  EXPECT_NE(error_text_of(sweep).find("bounds: is for 'coefficient_sets', not a 'sweep'"),
+            std::string::npos)
+      << error_text_of(sweep);
+  json fine = submit;
+  fine["bounds"] = json::array({nullptr, json{{"value", "QF9"}, {"above", 0.0}}});
+  EXPECT_EQ(error_text_of(fine), "accepted");
+}
+
 }  // namespace
 }  // namespace tcopt::proto

@@ -251,7 +251,7 @@ TEST(CampaignStore, BoundedResultIsReusedOnlyForTheSameBound) {
   const proto::Bound bound{"QF7", 0.06};
   {
     CampaignStore store(dir, "m1");
-    const auto c = store.create_campaign(kCase, {{1.0}}, "", {}, bound);
+    const auto c = store.create_campaign(kCase, {{1.0}}, "", {}, {bound});
     ASSERT_EQ(c.queued.size(), 1u);
     ASSERT_TRUE(c.queued[0].bound.has_value());
     EXPECT_EQ(*c.queued[0].bound, bound);
@@ -259,7 +259,7 @@ TEST(CampaignStore, BoundedResultIsReusedOnlyForTheSameBound) {
   }
   CampaignStore store(dir, "m1");  // reopened: the bound is on disk
   // The same bound, bit for bit: answered from the store.
-  const auto same = store.create_campaign(kCase, {{1.0}}, "", {}, bound);
+  const auto same = store.create_campaign(kCase, {{1.0}}, "", {}, {bound});
   EXPECT_EQ(same.from_store, 1);
   EXPECT_EQ(store.results(same.campaign, 0)->results[0].outcome.status, sim::RunStatus::kBounded);
   // No bound, another bound, another QF: a bounded outcome answers none of them.
@@ -268,7 +268,7 @@ TEST(CampaignStore, BoundedResultIsReusedOnlyForTheSameBound) {
        {std::optional<proto::Bound>{}, std::optional<proto::Bound>{proto::Bound{"QF7", next_above}},
         std::optional<proto::Bound>{proto::Bound{"QF7", 0.03}},
         std::optional<proto::Bound>{proto::Bound{"QF2", 0.06}}}) {
-    const auto c = store.create_campaign(kCase, {{1.0}}, "", {}, other);
+    const auto c = store.create_campaign(kCase, {{1.0}}, "", {}, {other});
     EXPECT_EQ(c.from_store, 0) << (other ? other->value + " " + std::to_string(other->above)
                                          : "none");
     ASSERT_EQ(c.queued.size(), 1u);
@@ -282,9 +282,9 @@ TEST(CampaignStore, FullResultAnswersAnyBoundAndBoundedOnlyItsTwins) {
   const proto::Bound low{"QF7", 0.01}, high{"QF7", 0.5};
   // Queued twins of one point: unbounded, bound low, bound high, bound low again.
   const auto a = store.create_campaign(kCase, {{2.0}});
-  const auto b = store.create_campaign(kCase, {{2.0}}, "", {}, low);
-  const auto c = store.create_campaign(kCase, {{2.0}}, "", {}, high);
-  const auto d = store.create_campaign(kCase, {{2.0}}, "", {}, low);
+  const auto b = store.create_campaign(kCase, {{2.0}}, "", {}, {low});
+  const auto c = store.create_campaign(kCase, {{2.0}}, "", {}, {high});
+  const auto d = store.create_campaign(kCase, {{2.0}}, "", {}, {low});
   // A bounded outcome of b completes b and d (same bound), not a or c.
   const auto done = store.complete_job(b.queued[0].id, bounded_outcome(0.02), "w1", 0.1);
   EXPECT_EQ(done, (std::vector<std::int64_t>{b.queued[0].id, d.queued[0].id}));
@@ -295,7 +295,7 @@ TEST(CampaignStore, FullResultAnswersAnyBoundAndBoundedOnlyItsTwins) {
   for (const std::optional<proto::Bound>& any :
        {std::optional<proto::Bound>{}, std::optional<proto::Bound>{low},
         std::optional<proto::Bound>{proto::Bound{"QF5", 7.0}}}) {
-    const auto e = store.create_campaign(kCase, {{2.0}}, "", {}, any);
+    const auto e = store.create_campaign(kCase, {{2.0}}, "", {}, {any});
     EXPECT_EQ(e.from_store, 1);
     const auto r = store.results(e.campaign, 0);
     ASSERT_EQ(r->results.size(), 1u);
@@ -312,11 +312,11 @@ TEST(CampaignStore, FullResultAnswersAnyBoundAndBoundedOnlyItsTwins) {
 TEST(CampaignStore, IdempotencyKeyCoversTheBound) {
   const auto dir = test_support::fresh_dir("store_bounded_key");
   CampaignStore store(dir, "m1");
-  const auto first = store.create_campaign(kCase, {{1.0}}, "k-1", {}, proto::Bound{"QF7", 0.1});
-  const auto again = store.create_campaign(kCase, {{1.0}}, "k-1", {}, proto::Bound{"QF7", 0.1});
+  const auto first = store.create_campaign(kCase, {{1.0}}, "k-1", {}, {proto::Bound{"QF7", 0.1}});
+  const auto again = store.create_campaign(kCase, {{1.0}}, "k-1", {}, {proto::Bound{"QF7", 0.1}});
   EXPECT_TRUE(again.repeated);
   EXPECT_EQ(again.campaign, first.campaign);
-  EXPECT_THROW(store.create_campaign(kCase, {{1.0}}, "k-1", {}, proto::Bound{"QF7", 0.2}),
+  EXPECT_THROW(store.create_campaign(kCase, {{1.0}}, "k-1", {}, {proto::Bound{"QF7", 0.2}}),
                InputError);
   EXPECT_THROW(store.create_campaign(kCase, {{1.0}}, "k-1"), InputError);
 }
@@ -325,7 +325,8 @@ TEST(CampaignStore, QueuedBoundedJobsKeepTheirBoundAcrossARestart) {
   const auto dir = test_support::fresh_dir("store_bounded_restart");
   {
     CampaignStore store(dir, "m1");
-    store.create_campaign(kCase, {{1.0}, {2.0}}, "", {}, proto::Bound{"QF3", 0.25});
+    const proto::Bound b{"QF3", 0.25};
+    store.create_campaign(kCase, {{1.0}, {2.0}}, "", {}, {b, b});
     store.create_campaign(kCase, {{3.0}});
   }
   CampaignStore store(dir, "m1");
@@ -334,6 +335,51 @@ TEST(CampaignStore, QueuedBoundedJobsKeepTheirBoundAcrossARestart) {
   EXPECT_EQ(queued[0].bound, (std::optional<proto::Bound>{proto::Bound{"QF3", 0.25}}));
   EXPECT_EQ(queued[1].bound, (std::optional<proto::Bound>{proto::Bound{"QF3", 0.25}}));
   EXPECT_FALSE(queued[2].bound.has_value());
+}
+
+TEST(CampaignStore, EachJobTakesItsOwnSetsBound) {
+  const auto dir = test_support::fresh_dir("store_per_set_bounds");
+  const proto::Bound low{"QF7", 0.01}, high{"QF7", 0.5};
+  {
+    CampaignStore store(dir, "m1");
+    // Point 4 was stopped at bound low before: only its set with bound low reuses that.
+    const auto earlier = store.create_campaign(kCase, {{4.0}}, "", {}, {low});
+    store.complete_job(earlier.queued[0].id, bounded_outcome(0.02), "w1", 0.1);
+    const auto c = store.create_campaign(kCase, {{1.0}, {2.0}, {3.0}, {4.0}, {4.0}}, "", {},
+                                         {low, std::nullopt, high, high, low});
+    EXPECT_EQ(c.from_store, 1);
+    ASSERT_EQ(c.queued.size(), 4u);
+    EXPECT_EQ(c.queued[0].bound, std::optional<proto::Bound>{low});
+    EXPECT_FALSE(c.queued[1].bound.has_value());
+    EXPECT_EQ(c.queued[2].bound, std::optional<proto::Bound>{high});
+    EXPECT_EQ(c.queued[3].bound, std::optional<proto::Bound>{high});
+    const auto r = store.results(c.campaign, 0);
+    ASSERT_EQ(r->results.size(), 1u);
+    EXPECT_EQ(r->results[0].index, 4);
+    EXPECT_EQ(r->results[0].outcome.status, sim::RunStatus::kBounded);
+    EXPECT_THROW(store.create_campaign(kCase, {{1.0}, {2.0}}, "", {}, {low}),
+                 std::invalid_argument);
+  }
+  CampaignStore store(dir, "m1");  // reopened: each queued job kept its own bound
+  const auto queued = store.queued_jobs();
+  ASSERT_EQ(queued.size(), 4u);
+  EXPECT_EQ(queued[0].bound, std::optional<proto::Bound>{low});
+  EXPECT_FALSE(queued[1].bound.has_value());
+  EXPECT_EQ(queued[2].bound, std::optional<proto::Bound>{high});
+}
+
+TEST(CampaignStore, IdempotencyKeyCoversEachSetsBound) {
+  const auto dir = test_support::fresh_dir("store_per_set_key");
+  CampaignStore store(dir, "m1");
+  const proto::Bound low{"QF7", 0.01}, high{"QF7", 0.5};
+  store.create_campaign(kCase, {{1.0}, {2.0}}, "k-2", {}, {low, high});
+  EXPECT_TRUE(store.create_campaign(kCase, {{1.0}, {2.0}}, "k-2", {}, {low, high}).repeated);
+  EXPECT_THROW(store.create_campaign(kCase, {{1.0}, {2.0}}, "k-2", {}, {high, low}), InputError);
+  EXPECT_THROW(store.create_campaign(kCase, {{1.0}, {2.0}}, "k-2", {}, {low, std::nullopt}),
+               InputError);
+  // One bound for every set is the same submission however it is given.
+  store.create_campaign(kCase, {{1.0}, {2.0}}, "k-3", {}, {low, low});
+  EXPECT_TRUE(store.create_campaign(kCase, {{1.0}, {2.0}}, "k-3", {}, {low, low}).repeated);
 }
 
 }  // namespace
