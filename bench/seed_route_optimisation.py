@@ -57,6 +57,54 @@ def batch_costs(store):
         db.close()
 
 
+def trial_costs(store):
+    """Every job's evaluation seconds and status in submission order (campaign, then index):
+    for async_de, its trials in the order drawn (a point drawn again is not sent again)."""
+    db = sqlite3.connect(os.path.join(store, "campaign.sqlite"))
+    try:
+        return db.execute(
+            "SELECT r.evaluate_s, r.status FROM jobs j JOIN results r ON r.id = j.result "
+            "ORDER BY j.campaign, j.idx").fetchall()
+    finally:
+        db.close()
+
+
+def async_schedule(durations, workers, in_flight, population):
+    """async_de's schedule replayed from its trials' simulation times, with nothing else
+    costing time: trial k may go out once trials 0..k - in_flight are taken (results are
+    taken in submission order), workers take trials first come first served. Returns the
+    modelled busy fraction and where the idle slot time goes, as fractions of the slot time:
+    waiting behind an initial-population trial (k < population) as the oldest not taken,
+    waiting behind a later trial, and the drain after the last trial is out."""
+    import heapq
+    n = len(durations)
+    free = [(0.0, w) for w in range(workers)]
+    heapq.heapify(free)
+    finish, taken = [0.0] * n, [0.0] * n
+    waits = []  # (idle from, idle to)
+    for k in range(n):
+        submit = 0.0 if k < in_flight else taken[k - in_flight]
+        t_free, w = heapq.heappop(free)
+        start = max(submit, t_free)
+        if start > t_free:
+            waits.append((t_free, start))
+        finish[k] = start + durations[k]
+        taken[k] = max(finish[k], taken[k - 1] if k else 0.0)
+        heapq.heappush(free, (finish[k], w))
+    end = max(finish)
+    slot = workers * end
+    initial = later = 0.0
+    for a, b in waits:
+        # The oldest trial not taken at `a` is what the worker waits for.
+        j = next(i for i in range(n) if taken[i] > a)
+        if j < population:
+            initial += b - a
+        else:
+            later += b - a
+    drain = sum(end - t for t, _ in free)
+    return sum(durations) / slot, initial / slot, later / slot, drain / slot
+
+
 def describe_batches(costs):
     """Batches, the sum of each batch's slowest simulation (what the run waits for when
     every batch's simulations run side by side) and the slowest single simulation."""
@@ -79,6 +127,8 @@ def main(argv):
     p.add_argument("--repeats", type=int, default=1)
     p.add_argument("--methods", default="powell,parallel_powell,async_de,pso")
     p.add_argument("--async-evaluations", type=int, default=48, help="async_de's budget")
+    p.add_argument("--no-bounds", action="store_true",
+                   help="async_de and parallel_powell with \"bounded_evaluations\": false")
     p.add_argument("--runs", default="",
                    help="METHOD:WORKERS,... instead of every method on 1 and 2 workers "
                         "(e.g. powell:1,parallel_powell:1,parallel_powell:2)")
@@ -107,6 +157,8 @@ def main(argv):
             else:
                 optimiser.update(population_size=args.population, generations=args.generations,
                                  max_evaluations=args.population * (args.generations + 1))
+            if args.no_bounds and method in ("parallel_powell", "async_de"):
+                optimiser["bounded_evaluations"] = False
             case["optimisation"] = {"objective": "QF7", "optimiser": optimiser}
             case_path = os.path.join(tmp, f"{method}.json")
             with open(case_path, "w") as f:
@@ -117,13 +169,25 @@ def main(argv):
                     out = os.path.join(tmp, f"{method}-{workers}-{r}")
                     wall, optimum, costs = run(args.tcopt, case_path, workers, out)
                     walls.append(wall)
+                    schedule = ""
+                    if method == "async_de":
+                        trials = trial_costs(out + "-store")
+                        in_flight = min(4 * optimum["parallel_points"], args.population)
+                        busy, initial, later, drain = async_schedule(
+                            [t[0] for t in trials], workers, in_flight, args.population)
+                        times = sorted(t[0] for t in trials)
+                        schedule = (
+                            f"; trials {times[0]:.2f}-{times[-1]:.2f} s (median "
+                            f"{times[len(times) // 2]:.2f} s), replayed without overheads: "
+                            f"busy {busy:.3f}, idle behind an initial-population trial "
+                            f"{initial:.3f}, behind a later trial {later:.3f}, drain {drain:.3f}")
                     print(f"  {method} {workers} worker(s) run {r + 1}: {wall:.1f} s, "
                           f"{optimum['evaluations']} evaluations, QF7 "
                           f"{optimum['initial']['objectives'][0]:.6g} -> "
                           f"{optimum['optimum']['objectives'][0]:.6g} "
                           f"({optimum['termination']}), busy "
                           f"{optimum['service']['busy_fraction']:.3f}; "
-                          f"{describe_batches(costs)}", flush=True)
+                          f"{describe_batches(costs)}{schedule}", flush=True)
                 results[(method, workers)] = (statistics.median(walls), optimum)
 
     print("\nmethod  workers  evaluations  wall_s  s_per_evaluation  QF7_initial  QF7_best  "
