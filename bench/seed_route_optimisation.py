@@ -18,6 +18,12 @@ side by side: its wall time's floor on enough workers) and its longest single si
     /usr/bin/python3 bench/seed_route_optimisation.py [--tcopt build/bin/tcopt]
         [--evaluations 100] [--population 8] [--generations 3] [--repeats 1]
         [--methods powell,parallel_powell,async_de,pso] [--async-evaluations 48]
+        [--runs METHOD:WORKERS,...] [--no-bounds] [--population-bound-margin M]
+
+For async_de each run's line also gives its trials' simulation times and its schedule
+replayed from them with nothing else costing time (trial k goes out once trials
+0..k - in_flight are taken, in submission order): the busy fraction that leaves and where the
+idle slot time goes (behind an initial-population trial, behind a later one, the drain).
 """
 import argparse
 import json
@@ -127,6 +133,8 @@ def main(argv):
     p.add_argument("--repeats", type=int, default=1)
     p.add_argument("--methods", default="powell,parallel_powell,async_de,pso")
     p.add_argument("--async-evaluations", type=int, default=48, help="async_de's budget")
+    p.add_argument("--population-bound-margin", type=float, default=None,
+                   help="async_de's population_bound_margin (default: not set)")
     p.add_argument("--no-bounds", action="store_true",
                    help="async_de and parallel_powell with \"bounded_evaluations\": false")
     p.add_argument("--runs", default="",
@@ -157,6 +165,8 @@ def main(argv):
             else:
                 optimiser.update(population_size=args.population, generations=args.generations,
                                  max_evaluations=args.population * (args.generations + 1))
+            if method == "async_de" and args.population_bound_margin is not None:
+                optimiser["population_bound_margin"] = args.population_bound_margin
             if args.no_bounds and method in ("parallel_powell", "async_de"):
                 optimiser["bounded_evaluations"] = False
             case["optimisation"] = {"objective": "QF7", "optimiser": optimiser}

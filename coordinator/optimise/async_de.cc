@@ -92,10 +92,12 @@ PopulationRunResult run_async_de(const OptimisationProblem& problem,
   scored.hold_submissions(true);
   // Bounded trials (docs/optimiser.md, "async_de"): trial k >= population is sent bounded at
   // its slot's member's value, which is final when it is drawn (in_flight <= population: the
-  // slot's previous trial is in, its next one is drawn after this one is in). A trial above
-  // its bound, stopped or not, or failed, loses: the path never depends on whether the
-  // evaluator stopped it early. A point drawn again keeps the bound it was first sent with
-  // (its logged entry is the one that bound gave).
+  // slot's previous trial is in, its next one is drawn after this one is in); with
+  // population_bound_margin, at most the population's best plus that margin (the population
+  // when trial k is drawn is trials 0..k - in_flight: no timing). A trial above its bound,
+  // stopped or not, or failed, loses: the path never depends on whether the evaluator
+  // stopped it early. A point drawn again keeps the bound it was first sent with (its
+  // logged entry is the one that bound gave).
   const bool bounding = settings.bounded_evaluations && objective_bound(problem, 0.0).has_value();
   std::map<std::vector<double>, double> first_bound;
   int stopped = 0;
@@ -109,8 +111,16 @@ PopulationRunResult run_async_de(const OptimisationProblem& problem,
       double limit = std::numeric_limits<double>::infinity();
       const Slot& member = slots[static_cast<std::size_t>(next % np)];
       if (bounding && member.filled) {
-        bound = objective_bound(problem, member.f);
-        if (bound) limit = member.f;
+        double wanted = member.f;
+        if (settings.population_bound_margin) {
+          double best = std::numeric_limits<double>::infinity();
+          for (const Slot& s : slots) {
+            if (s.filled) best = std::min(best, s.f);
+          }
+          wanted = std::min(wanted, best + *settings.population_bound_margin * std::abs(best));
+        }
+        bound = objective_bound(problem, wanted);
+        if (bound) limit = wanted;
       }
       std::int64_t ticket = 0;
       try {

@@ -48,6 +48,7 @@ OptimiserSettings parse_optimiser_settings(JsonReader& r, const std::string& pat
       static_cast<int>(bounded_integer(r, "parallel_points", s.parallel_points, 0, 4096));
   s.bounded_evaluations = r.boolean_or("bounded_evaluations", s.bounded_evaluations);
   s.bound_margin = r.number_or("bound_margin", s.bound_margin);
+  s.population_bound_margin = r.optional_number("population_bound_margin");
   if (r.has("penalty")) {
     JsonReader p = r.object("penalty");
     s.penalty.initial_weight = p.number_or("initial_weight", s.penalty.initial_weight);

@@ -131,6 +131,9 @@ void OptimiserSettings::validate(const std::string& prefix) const {
             std::to_string(parallel_points));
   }
   require_in_range(p + ".bound_margin", bound_margin, 0.0, 1000.0);
+  if (population_bound_margin) {
+    require_in_range(p + ".population_bound_margin", *population_bound_margin, 0.0, 1000.0);
+  }
   if (algorithm == Algorithm::kAsyncDe) {
     require_integer_at_least(p + ".population_size", population_size, 5);
     if (max_evaluations < population_size) {

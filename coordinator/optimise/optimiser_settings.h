@@ -113,6 +113,11 @@ struct OptimiserSettings {
   bool bounded_evaluations = true;
   /// In [0, 1000]: the relative margin above the line's best.
   double bound_margin = 0.5;
+  /// kAsyncDe, opt-in (docs/optimiser.md, "async_de"): when set, in [0, 1000], a trial is
+  /// bounded at min(its slot's member, f_best + this * |f_best|) (f_best the population's best
+  /// when it is drawn) and loses above it: slow, wild curves drawn against a failed or poor
+  /// member stop early, at the price of a greedier search. nullopt: the member's value only.
+  std::optional<double> population_bound_margin;
 
   /// Throws InputError naming "<prefix>.<field>", its value and the allowed range.
   void validate(const std::string& prefix = "optimiser") const;
