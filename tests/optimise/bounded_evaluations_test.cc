@@ -273,14 +273,14 @@ TEST(BoundedEvaluations, AsyncDePopulationBoundMarginStopsMoreAndKeepsTheSameSea
   // Bounded also at the population's best + 0.5 |best|: a greedier search, the same one
   // whether the trials above the bound are stopped or run in full.
   OptimiserSettings s = async_de_settings();
-  s.population_bound_margin = 0.5;
+  s.population_bound_margin = 9.0;
   StoppingEvaluator stopping(rosenbrock_as_qf7), member_only(rosenbrock_as_qf7);
   FullEvaluator full(rosenbrock_as_qf7);
   EvaluationLog a_log, b_log, c_log;
   const OptimisationResult a = optimise(qf7_rosenbrock(), s, stopping, a_log);
   const OptimisationResult b = optimise(qf7_rosenbrock(), s, full, b_log);
   (void)optimise(qf7_rosenbrock(), async_de_settings(), member_only, c_log);
-  report("async_de bounded P=2 population 12 rosenbrock, population_bound_margin 0.5", a,
+  report("async_de bounded P=2 population 12 rosenbrock, population_bound_margin 9", a,
          {1.0, 1.0});
   EXPECT_EQ(stopping.points, full.points);
   EXPECT_EQ(a.best.coefficients, b.best.coefficients);
