@@ -28,7 +28,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/fastsim_march_avx512.cc
                               PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off")
 endif()
-# The same for the integrator's dense LU, bit for bit SUNDIALS' own (sim/dense_lu.h).
+# The same for the integrator's dense LU and vector and matrix kernels, bit for bit SUNDIALS'
+# own (sim/dense_lu.h, sim/sundials_kernels.h).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/fastsim_march.cc
                             ${CMAKE_CURRENT_SOURCE_DIR}/sim/dense_lu.cc
+                            ${CMAKE_CURRENT_SOURCE_DIR}/sim/sundials_kernels.cc
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -13,6 +13,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "common/sim/dense_lu.h"
+#include "common/sim/sundials_kernels.h"
 
 namespace tcopt::sim {
 namespace {
@@ -111,6 +112,7 @@ Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_
   d.check(SUNContext_Create(nullptr, &d.context), "SUNContext_Create");
   d.y = N_VNew_Serial(length, d.context);
   if (d.y == nullptr) throw std::runtime_error("SUNDIALS: N_VNew_Serial failed");
+  use_optimised_vector_kernels(d.y);  // before CVODE clones its vectors from it
   double* yv = N_VGetArrayPointer(d.y);
   for (std::size_t i = 0; i < d.n; ++i) yv[i] = y0[i];
   d.cvode = CVodeCreate(CV_BDF, d.context);
@@ -122,6 +124,7 @@ Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_
           "CVodeSStolerances");
   d.matrix = SUNDenseMatrix(length, length, d.context);
   if (d.matrix == nullptr) throw std::runtime_error("SUNDIALS: SUNDenseMatrix failed");
+  use_optimised_matrix_kernels(d.matrix);
   d.linear_solver = SUNLinSol_Dense(d.y, d.matrix, d.context);
   if (d.linear_solver == nullptr) throw std::runtime_error("SUNDIALS: SUNLinSol_Dense failed");
   use_fast_dense_lu(d.linear_solver);
