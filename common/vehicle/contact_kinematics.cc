@@ -33,10 +33,17 @@ double lead_angle(const Vec3& normal, const Vec3& axle) {
 
 }  // namespace
 
-ContactFrame contact_frame(double yaw_rad, double roll_rad, const Vec3& unyawed_lever_m,
+WheelsetOrientation wheelset_orientation(double yaw_rad, double roll_rad) {
+  WheelsetOrientation o;
+  o.yaw = rotation_z(yaw_rad);
+  o.axle = o.yaw * (rotation_x(roll_rad) * Vec3::UnitY());
+  return o;
+}
+
+ContactFrame contact_frame(const WheelsetOrientation& orientation, const Vec3& unyawed_lever_m,
                            double contact_angle_rad, double sigma) {
-  const Eigen::Matrix3d yaw = rotation_z(yaw_rad);
-  const Vec3 axle = yaw * (rotation_x(roll_rad) * Vec3::UnitY());
+  const Eigen::Matrix3d& yaw = orientation.yaw;
+  const Vec3& axle = orientation.axle;
   const Vec3 unyawed_normal(0.0, -sigma * std::sin(contact_angle_rad), std::cos(contact_angle_rad));
   const Vec3 normal_without_lead = yaw * unyawed_normal;
   const Vec3 lever_without_lead = yaw * unyawed_lever_m;
@@ -49,6 +56,12 @@ ContactFrame contact_frame(double yaw_rad, double roll_rad, const Vec3& unyawed_
   f.tangent_y = f.normal.cross(f.tangent_x);
   f.lead_m = f.lever_m.x() - lever_without_lead.x();
   return f;
+}
+
+ContactFrame contact_frame(double yaw_rad, double roll_rad, const Vec3& unyawed_lever_m,
+                           double contact_angle_rad, double sigma) {
+  return contact_frame(wheelset_orientation(yaw_rad, roll_rad), unyawed_lever_m, contact_angle_rad,
+                       sigma);
 }
 
 Creepages creepages(const ContactFrame& frame, const Vec3& centre_velocity_mps,

@@ -37,6 +37,20 @@ struct ContactFrame {
 ContactFrame contact_frame(double yaw_rad, double roll_rad, const Eigen::Vector3d& unyawed_lever_m,
                            double contact_angle_rad, double sigma);
 
+/// The wheelset's yaw rotation R_z(yaw) and axle direction R_z(yaw)·R_x(roll)·e_y in F: the
+/// same for all its contacts, so computed once per wheelset and pose (two sines and cosines
+/// fewer per contact point).
+struct WheelsetOrientation {
+  Eigen::Matrix3d yaw = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d axle = Eigen::Vector3d::UnitY();
+};
+WheelsetOrientation wheelset_orientation(double yaw_rad, double roll_rad);
+
+/// contact_frame() from a wheelset_orientation(yaw_rad, roll_rad): the same bits.
+ContactFrame contact_frame(const WheelsetOrientation& orientation,
+                           const Eigen::Vector3d& unyawed_lever_m, double contact_angle_rad,
+                           double sigma);
+
 /// Creepages of a contact: the wheel's and the rail's material velocities at the patch centre,
 /// their difference resolved in the contact frame and divided by the speed.
 struct Creepages {

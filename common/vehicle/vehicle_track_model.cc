@@ -153,6 +153,7 @@ VehicleTrackModel::VehicleTrackModel(const VehicleTopology& vehicle, const Track
     elements_.push_back(t);
   }
   contact_cache_.resize(layout_.wheelset_count());
+  frame_cache_.resize(vehicle_.bodies.size());
   wheelset_of_body_.assign(vehicle_.bodies.size(), 0);
   for (std::size_t k = 0; k < layout_.wheelset_count(); ++k)
     wheelset_of_body_[layout_.wheelset_body(k)] = k;
@@ -182,6 +183,16 @@ void VehicleTrackModel::contact_cache_store(std::size_t wheelset, const ContactK
   e.valid = true;
 }
 
+const FrameMotion& VehicleTrackModel::frame_at(std::size_t body, double s_m) const {
+  FrameCacheEntry& e = frame_cache_[body];
+  if (!e.valid || std::memcmp(&e.s_m, &s_m, sizeof s_m) != 0) {
+    e.motion = frame_motion(route_.at(s_m), options_.speed_mps, options_.gravity_mps2);
+    e.s_m = s_m;
+    e.valid = true;
+  }
+  return e.motion;
+}
+
 bool VehicleTrackModel::derivatives(double t_s, const double* y, double* ydot) {
   return evaluate(t_s, y, ydot, nullptr);
 }
@@ -202,7 +213,6 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
     // Frames: every body in its own track frame at s + x (car body at s, the two-axle car's
     // wheelsets at s ± a).
     const double s_body = options_.start_arc_length_m + v * t_s;
-    const double g = options_.gravity_mps2;
     std::array<FrameMotion, kMaxBodies> frame;
     std::array<Kinematics, kMaxBodies> kin;
     std::array<Mat3, kMaxBodies> e_mat;     // E: θ̇ -> relative angular velocity, in F
@@ -210,7 +220,7 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
     std::array<Vec3, kMaxBodies> omega_el;  // angular velocity the elements see, in I
     for (std::size_t b = 0; b < n_bodies; ++b) {
       const Body& body = vehicle_.bodies[b];
-      frame[b] = frame_motion(route_.at(s_body + body.x_m), v, g);
+      frame[b] = frame_at(b, s_body + body.x_m);
       const std::size_t o = L.body(b);
       Kinematics& k = kin[b];
       if (body.rigid()) {
@@ -339,6 +349,8 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
       contact::WheelsetContacts wc;
       contact_.contacts(pose, &wc, 0.0);
       const FrameMotion& f = frame[b];
+      const WheelsetOrientation orientation =
+          wheelset_orientation(q(o + StateLayout::kWsYaw), q(o + StateLayout::kWsRoll));
       const Vec3 omega_F = f.angular_velocity + ws.omega_rel;
       const Vec3 centre_vel_F = f.velocity + f.angular_velocity.cross(ws.p) + ws.p_dot;
       Vec3 on_track = Vec3::Zero();
@@ -358,9 +370,7 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
           // (Hertz), and the wheel rolls on the radius r − δ/2 (docs/model.md Sec. 5).
           const Vec3 patch_F =
               Vec3(0.0, cp.track_y_m, cp.track_z_m + 0.5 * std::min(cp.gap_m, 0.0)) + track_disp;
-          const ContactFrame frame =
-              contact_frame(q(o + StateLayout::kWsYaw), q(o + StateLayout::kWsRoll), patch_F - ws.p,
-                            gamma, sigma);
+          const ContactFrame frame = contact_frame(orientation, patch_F - ws.p, gamma, sigma);
           const Vec3& n = frame.normal;
           const Vec3& t_x = frame.tangent_x;
           const Vec3& t_y = frame.tangent_y;

@@ -9,6 +9,7 @@
 #include "common/contact/fastsim.h"
 #include "common/contact/wheel_rail_geometry.h"
 #include "common/sim/ode_system.h"
+#include "common/vehicle/frame_motion.h"
 #include "common/vehicle/route_geometry.h"
 #include "common/vehicle/state_layout.h"
 #include "common/vehicle/support_graph.h"
@@ -158,6 +159,17 @@ class VehicleTrackModel final : public sim::OdeSystem {
   // [wheelset][0: the entry found again most recently, 1: the latest computed]. Makes
   // evaluate() unsafe to call from two threads on one model at once.
   mutable std::vector<std::array<ContactCacheEntry, 2>> contact_cache_;
+  // Per body, its track frame's motion at the arc length where it was last computed: the
+  // Jacobian's difference quotients and the Newton iterations of a step evaluate the model
+  // again and again at one time. A pure function of the arc length (the route, speed and
+  // gravity are the model's), compared bit for bit.
+  struct FrameCacheEntry {
+    double s_m = 0.0;
+    bool valid = false;
+    FrameMotion motion;
+  };
+  const FrameMotion& frame_at(std::size_t body, double s_m) const;
+  mutable std::vector<FrameCacheEntry> frame_cache_;
 };
 
 }  // namespace tcopt::vehicle
