@@ -6,12 +6,20 @@
 namespace tcopt::sim {
 namespace {
 
+// Elementwise loops are cloned for the widest instruction set the processor has: each lane
+// does the scalar operation, so every clone gives the same bits (no contraction, see above).
+#if defined(__x86_64__)
+#define TCOPT_KERNEL_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define TCOPT_KERNEL_CLONES
+#endif
+
 sunindextype length(N_Vector v) { return NV_LENGTH_S(v); }
 double* data(N_Vector v) { return NV_DATA_S(v); }
 
 // The special cases of SUNDIALS' serial linear sum, in its order of tests: which loop runs
 // decides the rounding (c·(x + y) is not c·x + c·y), so they are kept, not merged.
-void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
+TCOPT_KERNEL_CLONES void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const double* xd = data(x);
   const double* yd = data(y);
@@ -63,27 +71,27 @@ void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
   for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
 }
 
-void constant(double c, N_Vector z) {
+TCOPT_KERNEL_CLONES void constant(double c, N_Vector z) {
   const sunindextype n = length(z);
   double* zd = data(z);
   for (sunindextype i = 0; i < n; ++i) zd[i] = c;
 }
 
-void product(N_Vector x, N_Vector y, N_Vector z) {
+TCOPT_KERNEL_CLONES void product(N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const double *xd = data(x), *yd = data(y);
   double* zd = data(z);
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] * yd[i];
 }
 
-void quotient(N_Vector x, N_Vector y, N_Vector z) {
+TCOPT_KERNEL_CLONES void quotient(N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const double *xd = data(x), *yd = data(y);
   double* zd = data(z);
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] / yd[i];
 }
 
-void scale(double c, N_Vector x, N_Vector z) {
+TCOPT_KERNEL_CLONES void scale(double c, N_Vector x, N_Vector z) {
   const sunindextype n = length(x);
   const double* xd = data(x);
   double* zd = data(z);
@@ -98,21 +106,21 @@ void scale(double c, N_Vector x, N_Vector z) {
   }
 }
 
-void absolute(N_Vector x, N_Vector z) {
+TCOPT_KERNEL_CLONES void absolute(N_Vector x, N_Vector z) {
   const sunindextype n = length(x);
   const double* xd = data(x);
   double* zd = data(z);
   for (sunindextype i = 0; i < n; ++i) zd[i] = std::fabs(xd[i]);
 }
 
-void reciprocal(N_Vector x, N_Vector z) {
+TCOPT_KERNEL_CLONES void reciprocal(N_Vector x, N_Vector z) {
   const sunindextype n = length(x);
   const double* xd = data(x);
   double* zd = data(z);
   for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
 }
 
-void add_constant(N_Vector x, double b, N_Vector z) {
+TCOPT_KERNEL_CLONES void add_constant(N_Vector x, double b, N_Vector z) {
   const sunindextype n = length(x);
   const double* xd = data(x);
   double* zd = data(z);
