@@ -50,29 +50,30 @@ def run(tcopt, case, workers, out):
     return wall, optimum, batch_costs(store)
 
 
+def store_rows(store, sql):
+    """The rows of one query on the run's campaign store."""
+    db = sqlite3.connect(os.path.join(store, "campaign.sqlite"))
+    try:
+        return db.execute(sql).fetchall()
+    finally:
+        db.close()
+
+
 def batch_costs(store):
     """Per batch (one campaign of the run's fresh store: the optimiser's batches, the
     initial point first) the evaluation seconds of its slowest simulation and of all, and
     how many of its simulations stopped at their bound (status bounded)."""
-    db = sqlite3.connect(os.path.join(store, "campaign.sqlite"))
-    try:
-        return db.execute(
-            "SELECT MAX(r.evaluate_s), SUM(r.evaluate_s), SUM(r.status = 'bounded') FROM jobs j "
-            "JOIN results r ON r.id = j.result GROUP BY j.campaign ORDER BY j.campaign").fetchall()
-    finally:
-        db.close()
+    return store_rows(
+        store, "SELECT MAX(r.evaluate_s), SUM(r.evaluate_s), SUM(r.status = 'bounded') FROM "
+        "jobs j JOIN results r ON r.id = j.result GROUP BY j.campaign ORDER BY j.campaign")
 
 
 def trial_costs(store):
     """Every job's evaluation seconds and status in submission order (campaign, then index):
     for async_de, its trials in the order drawn (a point drawn again is not sent again)."""
-    db = sqlite3.connect(os.path.join(store, "campaign.sqlite"))
-    try:
-        return db.execute(
-            "SELECT r.evaluate_s, r.status FROM jobs j JOIN results r ON r.id = j.result "
-            "ORDER BY j.campaign, j.idx").fetchall()
-    finally:
-        db.close()
+    return store_rows(
+        store, "SELECT r.evaluate_s, r.status FROM jobs j JOIN results r ON r.id = j.result "
+        "ORDER BY j.campaign, j.idx")
 
 
 def async_schedule(durations, workers, in_flight, population):

@@ -104,8 +104,8 @@ ServiceClient::~ServiceClient() = default;
 
 std::string ServiceClient::request_raw(const std::string& bytes) { return impl_->exchange(bytes); }
 
-proto::Message ServiceClient::request(const proto::Message& message) {
-  proto::Message reply = proto::decode(impl_->exchange(proto::encode(message)));
+proto::Message ServiceClient::request(const proto::Message& message, double held_s) {
+  proto::Message reply = proto::decode(impl_->exchange(proto::encode(message), held_s));
   if (auto* error = std::get_if<proto::Error>(&reply))
     throw ServiceError(error->code, error->message);
   return reply;
@@ -141,11 +141,8 @@ proto::StatusReply ServiceClient::status(std::int64_t campaign) {
 proto::ResultsReply ServiceClient::results(std::int64_t campaign, std::int64_t after_seq,
                                            double wait_s) {
   wait_s = std::clamp(wait_s, 0.0, proto::kMaxResultsWaitS);
-  proto::Message reply = proto::decode(
-      impl_->exchange(proto::encode(proto::ResultsRequest{campaign, after_seq, wait_s}), wait_s));
-  if (auto* error = std::get_if<proto::Error>(&reply))
-    throw ServiceError(error->code, error->message);
-  return expect<proto::ResultsReply>(std::move(reply));
+  return expect<proto::ResultsReply>(
+      request(proto::ResultsRequest{campaign, after_seq, wait_s}, wait_s));
 }
 proto::CancelReply ServiceClient::cancel(std::int64_t campaign) {
   return expect<proto::CancelReply>(request(proto::CancelRequest{campaign}));

@@ -37,7 +37,9 @@ class ServiceClient {
 
   /// Sends one request and returns the reply; throws ServiceError for an error reply and
   /// std::runtime_error when no reply comes in time.
-  proto::Message request(const proto::Message& message);
+  /// `held_s`: how long the coordinator may hold the reply on purpose (a results request's
+  /// wait_s), added to every attempt's wait.
+  proto::Message request(const proto::Message& message, double held_s = 0.0);
 
   proto::SubmitReply submit(const proto::SubmitRequest& request);
   proto::StatusReply status(std::int64_t campaign);

@@ -349,6 +349,14 @@ TEST(Codec, BoundRoundTripsOnJobsAndSubmissions) {
   EXPECT_EQ(submitted.bound->value, "QF2");
 }
 
+/// `message` is refused as invalid with an error text containing `expected`.
+void expect_invalid_naming(const json& message, const std::string& expected) {
+  const std::string text = message.dump();
+  EXPECT_EQ(error_code_of(text), error_code::kInvalid) << text;
+  EXPECT_NE(error_text_of(message).find(expected), std::string::npos)
+      << text << " -> " << error_text_of(message);
+}
+
 TEST(Codec, HostileBoundsAreRefusedNamingTheField) {
   const json job = valid_job();
   const json submit = json::parse(encode(SubmitRequest{kCase, {{1.0}}, {}}));
@@ -369,10 +377,7 @@ TEST(Codec, HostileBoundsAreRefusedNamingTheField) {
   for (const auto& [bound, expected] : hostile) {
     for (json message : {job, submit}) {
       message["bound"] = bound;
-      const std::string text = message.dump();
-      EXPECT_EQ(error_code_of(text), error_code::kInvalid) << text;
-      EXPECT_NE(error_text_of(message).find(expected), std::string::npos)
-          << text << " -> " << error_text_of(message);
+      expect_invalid_naming(message, expected);
     }
   }
   json fine = job;
@@ -417,10 +422,7 @@ TEST(Codec, HostilePerSetBoundsAreRefusedNamingTheField) {
   for (const auto& [bounds, expected] : hostile) {
     json message = submit;
     message["bounds"] = bounds;
-    const std::string text = message.dump();
-    EXPECT_EQ(error_code_of(text), error_code::kInvalid) << text;
-    EXPECT_NE(error_text_of(message).find(expected), std::string::npos)
-        << text << " -> " << error_text_of(message);
+    expect_invalid_naming(message, expected);
   }
   // With `bound`, or with a sweep: refused, naming `bounds`.
   json both = submit;
