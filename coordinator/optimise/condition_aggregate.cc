@@ -41,14 +41,21 @@ Evaluation combine_conditions(const std::vector<ConditionWeight>& conditions,
     for (const auto& [name, value] : run.values) {
       out.values[condition_value_name(conditions[c].name, name)] = value;
     }
-    if (out.status == sim::RunStatus::kOk && run.status != sim::RunStatus::kOk) {
+    // A failure outranks a run stopped at its bound: it says more about the candidate.
+    const bool first_failure =
+        run.status != sim::RunStatus::kOk && run.status != sim::RunStatus::kBounded &&
+        (out.status == sim::RunStatus::kOk || out.status == sim::RunStatus::kBounded);
+    const bool first_bounded =
+        run.status == sim::RunStatus::kBounded && out.status == sim::RunStatus::kOk;
+    if (first_failure || first_bounded) {
       out.status = run.status;
       out.message = "condition " + conditions[c].name + ": " +
                     std::string(sim::to_string(run.status)) +
                     (run.message.empty() ? "" : ": " + run.message);
     }
   }
-  if (out.status != sim::RunStatus::kOk) return out;
+  // Stopped runs' QFs are lower bounds of the full runs', and so is their aggregate.
+  if (out.status != sim::RunStatus::kOk && out.status != sim::RunStatus::kBounded) return out;
   double weight_sum = 0.0;
   for (const ConditionWeight& c : conditions) weight_sum += c.weight;
   for (const auto& [name, first_value] : runs.front().values) {

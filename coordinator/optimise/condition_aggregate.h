@@ -34,9 +34,11 @@ std::string condition_value_name(const std::string& condition, const std::string
 /// coefficients). The result holds every condition's values as "<condition>/<value>" and,
 /// for each value named QF* that every condition has finite with a finite positive
 /// `references` value (the initial curve's), the aggregate under its plain name ("QF7"),
-/// q_c = value_c / reference_c. Its status is that of the first condition whose run is not
-/// ok, with a message naming the condition; from_store when every run was; evaluate_s the
-/// sum. Throws std::invalid_argument when the sizes differ.
+/// q_c = value_c / reference_c. Its status is that of the first condition whose run failed
+/// (derailed, solver_failed, ...), else of the first stopped at its bound (bounded: the
+/// aggregates are then lower bounds of the full runs'), else ok, with a message naming the
+/// condition; a failed candidate has no aggregates. from_store when every run was;
+/// evaluate_s the sum. Throws std::invalid_argument when the sizes differ.
 Evaluation combine_conditions(const std::vector<ConditionWeight>& conditions,
                               ConditionAggregate aggregate,
                               const std::vector<std::map<std::string, double>>& references,

@@ -1,5 +1,6 @@
 #include "coordinator/optimise/conditions_batch_evaluator.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace tcopt::coordinator {
@@ -49,21 +50,87 @@ const std::vector<std::map<std::string, double>>& ConditionsBatchEvaluator::refe
   return references_;
 }
 
+std::optional<ValueBound> ConditionsBatchEvaluator::condition_bound(const ValueBound& bound,
+                                                                    std::size_t c) {
+  const std::map<std::string, double>& reference = references().at(c);
+  const auto it = reference.find(bound.value);
+  if (it == reference.end() || !std::isfinite(it->second) || !(it->second > 0.0))
+    return std::nullopt;
+  double above = bound.above * it->second;
+  if (aggregate_ == ConditionAggregate::kWeightedSum) {
+    double weight_sum = 0.0;
+    for (const ConditionWeight& w : conditions_) weight_sum += w.weight;
+    above = above * weight_sum / conditions_[c].weight;
+  }
+  if (!std::isfinite(above)) return std::nullopt;
+  return ValueBound{bound.value, above};
+}
+
 std::vector<Evaluation> ConditionsBatchEvaluator::evaluate(
     const std::vector<std::vector<double>>& batch) {
   return finish(start(batch));
 }
 
+std::vector<Evaluation> ConditionsBatchEvaluator::evaluate_bounded(
+    const std::vector<std::vector<double>>& batch, const ValueBound& bound) {
+  return finish(start_many_bounded({batch}, {bound}).front());
+}
+
 std::int64_t ConditionsBatchEvaluator::start(const std::vector<std::vector<double>>& batch) {
-  references();
-  Started s;
-  s.size = batch.size();
-  if (!batch.empty()) {
-    for (BatchEvaluator* e : evaluators_) s.tickets.push_back(e->start(batch));
+  return start_many({batch}).front();
+}
+
+std::vector<std::int64_t> ConditionsBatchEvaluator::start_many(
+    const std::vector<std::vector<std::vector<double>>>& batches) {
+  return start_many_bounded(batches, std::vector<std::optional<ValueBound>>(batches.size()));
+}
+
+std::vector<std::int64_t> ConditionsBatchEvaluator::start_many_bounded(
+    const std::vector<std::vector<std::vector<double>>>& batches,
+    const std::vector<std::optional<ValueBound>>& bounds) {
+  if (bounds.size() != batches.size()) {
+    throw std::invalid_argument("ConditionsBatchEvaluator: " + std::to_string(bounds.size()) +
+                                " bounds for " + std::to_string(batches.size()) + " batches");
   }
-  const std::int64_t ticket = next_ticket_++;
-  started_.emplace(ticket, std::move(s));
-  return ticket;
+  references();
+  // The non-empty batches go out, each condition's in one submission.
+  std::vector<std::vector<std::vector<double>>> sent;
+  for (const auto& batch : batches) {
+    if (!batch.empty()) sent.push_back(batch);
+  }
+  std::vector<std::vector<std::int64_t>> per_condition;  // [condition][sent batch]
+  if (!sent.empty()) {
+    for (std::size_t c = 0; c < evaluators_.size(); ++c) {
+      std::vector<std::optional<ValueBound>> condition_bounds;
+      for (std::size_t i = 0; i < batches.size(); ++i) {
+        if (batches[i].empty()) continue;
+        condition_bounds.push_back(bounds[i] ? condition_bound(*bounds[i], c) : std::nullopt);
+      }
+      per_condition.push_back(evaluators_[c]->start_many_bounded(sent, condition_bounds));
+    }
+  }
+  std::vector<std::int64_t> tickets;
+  std::size_t k = 0;
+  for (const auto& batch : batches) {
+    Started s;
+    s.size = batch.size();
+    if (!batch.empty()) {
+      for (const auto& condition_tickets : per_condition) s.tickets.push_back(condition_tickets[k]);
+      ++k;
+    }
+    tickets.push_back(next_ticket_);
+    started_.emplace(next_ticket_++, std::move(s));
+  }
+  return tickets;
+}
+
+bool ConditionsBatchEvaluator::ready(std::int64_t ticket) {
+  const auto it = started_.find(ticket);
+  if (it == started_.end()) return false;
+  for (std::size_t c = 0; c < it->second.tickets.size(); ++c) {
+    if (!evaluators_[c]->ready(it->second.tickets[c])) return false;
+  }
+  return true;
 }
 
 std::vector<Evaluation> ConditionsBatchEvaluator::finish(std::int64_t ticket) {

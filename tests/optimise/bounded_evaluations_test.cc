@@ -11,6 +11,7 @@
 #include <set>
 
 #include "common/util/input_error.h"
+#include "coordinator/optimise/conditions_batch_evaluator.h"
 #include "coordinator/optimise/optimiser.h"
 #include "tests/optimise/optimiser_test_support.h"
 
@@ -160,6 +161,41 @@ TEST(BoundedEvaluations, OneAndTwoWorkersRunTheSameSearchByDefault) {
   }
 }
 
+TEST(BoundedEvaluations, OverConditionsStoppedAndFullRunsGiveTheSameSearch) {
+  // Rosenbrock as the fast train's QF7, a shifted copy as the slow train's: each condition's
+  // jobs get their own bound from the aggregate's, and stopping them changes nothing.
+  auto slow_values = [](const std::vector<double>& x) {
+    return std::map<std::string, double>{{"QF7", 1.0 + rosenbrock({x[0] - 0.2, x[1]}).at("f")}};
+  };
+  const std::vector<ConditionWeight> conditions = {{"fast", 0.5}, {"slow", 0.3}};
+  for (auto mode : {ConditionAggregate::kWeightedSum, ConditionAggregate::kMax}) {
+    StoppingEvaluator stopping_fast(rosenbrock_as_qf7), stopping_slow(slow_values);
+    FullEvaluator full_fast(rosenbrock_as_qf7), full_slow(slow_values);
+    const std::vector<double> start = qf7_rosenbrock().initial;
+    ConditionsBatchEvaluator stopping(conditions, mode, {&stopping_fast, &stopping_slow}, start);
+    ConditionsBatchEvaluator full(conditions, mode, {&full_fast, &full_slow}, start);
+    EvaluationLog stopping_log, full_log;
+    const OptimisationResult a = optimise(qf7_rosenbrock(), settings(2), stopping, stopping_log);
+    const OptimisationResult b = optimise(qf7_rosenbrock(), settings(2), full, full_log);
+    EXPECT_GT(stopping_fast.stopped + stopping_slow.stopped, 10);
+    EXPECT_FALSE(stopping_slow.bounds.empty());
+    EXPECT_EQ(stopping_fast.points, full_fast.points);
+    EXPECT_EQ(stopping_slow.points, full_slow.points);
+    EXPECT_EQ(a.best.coefficients, b.best.coefficients);
+    EXPECT_EQ(a.best.objectives, b.best.objectives);
+    EXPECT_EQ(a.termination, Termination::kConverged);
+    EXPECT_FALSE(a.best.bounded);
+    int bounded = 0;
+    for (const LogEntry& e : stopping_log.entries()) {
+      if (!e.bounded) continue;
+      ++bounded;
+      EXPECT_TRUE(e.failed);
+      EXPECT_GT(e.objectives.front(), a.best.objectives.front());
+    }
+    EXPECT_GT(bounded, 0);
+  }
+}
+
 TEST(BoundedEvaluations, BoundMarginIsValidated) {
   OptimiserSettings s = settings(2);
   for (double bad : {-0.1, 1001.0, std::numeric_limits<double>::quiet_NaN()}) {
@@ -280,8 +316,7 @@ TEST(BoundedEvaluations, AsyncDePopulationBoundMarginStopsMoreAndKeepsTheSameSea
   const OptimisationResult a = optimise(qf7_rosenbrock(), s, stopping, a_log);
   const OptimisationResult b = optimise(qf7_rosenbrock(), s, full, b_log);
   (void)optimise(qf7_rosenbrock(), async_de_settings(), member_only, c_log);
-  report("async_de bounded P=2 population 12 rosenbrock, population_bound_margin 9", a,
-         {1.0, 1.0});
+  report("async_de bounded P=2 population 12 rosenbrock, population_bound_margin 9", a, {1.0, 1.0});
   EXPECT_EQ(stopping.points, full.points);
   EXPECT_EQ(a.best.coefficients, b.best.coefficients);
   EXPECT_NE(stopping.points, member_only.points);

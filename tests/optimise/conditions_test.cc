@@ -83,6 +83,33 @@ TEST(ConditionAggregate, AFailedConditionFailsTheCandidateAndIsNamed) {
                std::invalid_argument);
 }
 
+TEST(ConditionAggregate, ARunStoppedAtItsBoundGivesALowerBoundAndAFailureOutranksIt) {
+  const std::vector<std::map<std::string, double>> references = {{{"QF7", 0.04}}, {{"QF7", 0.01}}};
+  Evaluation stopped = run({{"QF7", 0.05}});
+  stopped.status = sim::RunStatus::kBounded;
+  stopped.message = "QF7 above 0.048";
+  const Evaluation e = combine_conditions(kTwo, ConditionAggregate::kWeightedSum, references,
+                                          {stopped, run({{"QF7", 0.012}})});
+  EXPECT_EQ(e.status, sim::RunStatus::kBounded);
+  EXPECT_EQ(e.message, "condition fast: bounded: QF7 above 0.048");
+  // (0.5 * 0.05/0.04 + 0.3 * 1.2) / 0.8 = 1.23125: the full run's aggregate is at least this.
+  EXPECT_NEAR(e.values.at("QF7"), 1.23125, 1e-15);
+  Evaluation derailed;
+  derailed.coefficients = {0.1, 0.2};
+  derailed.status = sim::RunStatus::kDerailed;
+  derailed.message = "flange climb";
+  for (const auto& runs :
+       {std::vector<Evaluation>{stopped, derailed}, std::vector<Evaluation>{derailed, stopped}}) {
+    const Evaluation f = combine_conditions(kTwo, ConditionAggregate::kMax, references, runs);
+    EXPECT_EQ(f.status, sim::RunStatus::kDerailed);
+    EXPECT_EQ(f.message,
+              "condition " +
+                  std::string(runs[0].status == sim::RunStatus::kDerailed ? "fast" : "slow") +
+                  ": derailed: flange climb");
+    EXPECT_EQ(f.values.count("QF7"), 0u);
+  }
+}
+
 // Condition "slow" scales the quadratic differently and derails where x0 > 1.2.
 std::map<std::string, double> fast_values(const std::vector<double>& x) {
   return {{"QF7", 1.0 + std::pow(x[0] - 2.0, 2) + std::pow(x[1] + 0.5, 2)}};
@@ -149,6 +176,32 @@ TEST(ConditionsBatchEvaluator, ADerailmentInOneConditionMakesTheCandidateInfeasi
   EXPECT_LE(r.best.coefficients[0], 1.2);
   EXPECT_GT(r.best.coefficients[0], 1.0);  // pressed against the derailment boundary
   EXPECT_LT(r.best.objectives.front(), r.initial.objectives.front());
+}
+
+TEST(ConditionsBatchEvaluator, EachConditionIsBoundedSoThatItAlonePassesTheAggregateBound) {
+  // References at (0, 0): fast 5.25, slow 3; weights 0.5 and 0.3 (sum 0.8).
+  for (auto mode : {ConditionAggregate::kWeightedSum, ConditionAggregate::kMax}) {
+    AnalyticBatchEvaluator fast(fast_values), slow(slow_values);
+    ConditionsBatchEvaluator evaluator(kTwo, mode, {&fast, &slow}, {0.0, 0.0});
+    const ValueBound bound{"QF7", 2.0};
+    const auto f = evaluator.condition_bound(bound, 0);
+    const auto s = evaluator.condition_bound(bound, 1);
+    ASSERT_TRUE(f && s);
+    EXPECT_EQ(f->value, "QF7");
+    const bool sum = mode == ConditionAggregate::kWeightedSum;
+    EXPECT_NEAR(f->above, sum ? 2.0 * 0.8 / 0.5 * 5.25 : 2.0 * 5.25, 1e-12);
+    EXPECT_NEAR(s->above, sum ? 2.0 * 0.8 / 0.3 * 3.0 : 2.0 * 3.0, 1e-12);
+    // Checked against the aggregate itself: just above a condition's bound, with the other
+    // condition at zero, the candidate's aggregate is above the bound; just below, not.
+    const std::vector<std::map<std::string, double>> refs = {{{"QF7", 5.25}}, {{"QF7", 3.0}}};
+    for (double scale : {1.0 + 1e-9, 1.0 - 1e-9}) {
+      const Evaluation e = combine_conditions(
+          kTwo, mode, refs, {run({{"QF7", f->above * scale}}), run({{"QF7", 0.0}})});
+      EXPECT_EQ(e.values.at("QF7") > bound.above, scale > 1.0);
+    }
+    // No bound where there is no positive reference to normalise by.
+    EXPECT_FALSE(evaluator.condition_bound({"QF3", 2.0}, 0));
+  }
 }
 
 TEST(ConditionsSection, AggregateIsReadStrictly) {
