@@ -78,6 +78,12 @@ void check_endpoint(const std::string& field, const std::string& endpoint, const
       endpoint);
 }
 
+/// The reply to a request naming a campaign the store does not hold.
+proto::Error campaign_not_found(std::int64_t campaign) {
+  return proto::Error{std::string(proto::error_code::kNotFound),
+                      "campaign: " + std::to_string(campaign) + " does not exist"};
+}
+
 }  // namespace
 
 void BrokerOptions::validate() const {
@@ -731,10 +737,6 @@ struct Broker::Impl {
       refusals.note(std::string("refused a client request: ") + e.code() + ": " + e.what());
       return proto::Error{e.code(), e.what()};
     }
-    auto not_found = [](std::int64_t campaign) {
-      return proto::Error{std::string(proto::error_code::kNotFound),
-                          "campaign: " + std::to_string(campaign) + " does not exist"};
-    };
     if (auto* submit = std::get_if<proto::SubmitRequest>(&m)) {
       const auto sets =
           submit->sweep.empty() ? submit->coefficient_sets : proto::expand_sweep(submit->sweep);
@@ -798,7 +800,7 @@ struct Broker::Impl {
     }
     if (auto* status = std::get_if<proto::StatusRequest>(&m)) {
       auto s = store.status(status->campaign);
-      if (!s) return not_found(status->campaign);
+      if (!s) return campaign_not_found(status->campaign);
       for (const auto& [id, entry] : running) {
         if (entry.job.campaign == status->campaign) ++s->running;
       }
@@ -808,7 +810,7 @@ struct Broker::Impl {
     }
     if (auto* results = std::get_if<proto::ResultsRequest>(&m)) {
       auto r = store.results(results->campaign, results->after_seq, false);
-      if (!r) return not_found(results->campaign);
+      if (!r) return campaign_not_found(results->campaign);
       if (r->results.empty() && !r->complete && results->wait_s > 0.0 && park) {
         *park = {
             {}, results->campaign, results->after_seq, Clock::now() + seconds(results->wait_s)};
@@ -831,7 +833,7 @@ struct Broker::Impl {
         if (entry.job.campaign == cancel->campaign) running_ids.insert(id);
       }
       const auto ids = store.cancel_campaign(cancel->campaign, running_ids);
-      if (!ids) return not_found(cancel->campaign);
+      if (!ids) return campaign_not_found(cancel->campaign);
       for (const auto id : *ids) queued_ids.erase(id);
       spdlog::info("coordinator: campaign {} cancelled: {} job(s) will not run", cancel->campaign,
                    ids->size());
@@ -891,9 +893,7 @@ struct Broker::Impl {
         if (r) {
           reply(envelope, *r);
         } else {
-          reply(envelope,
-                proto::Error{std::string(proto::error_code::kNotFound),
-                             "campaign: " + std::to_string(w.campaign) + " does not exist"});
+          reply(envelope, campaign_not_found(w.campaign));
         }
       } catch (const std::exception& e) {
         spdlog::error("coordinator: answering a held results request failed: {}",

@@ -32,17 +32,28 @@ class ResultWaiters {
   /// it at once.
   bool park(Waiter w);
 
-  /// Takes out the requests of the `changed` campaigns and those whose time is up at `now`.
+  /// Takes out the requests of the `changed` campaigns and those whose time is up at `now`,
+  /// in the order they were parked. Costs O((taken + changed) log held): the coordinator asks
+  /// every loop turn, with up to `capacity` requests held.
   std::vector<Waiter> take_due(const std::set<std::int64_t>& changed, Clock::time_point now);
 
   /// The earliest time a held request is up; nullopt when none is held.
   std::optional<Clock::time_point> next_deadline() const;
 
-  std::size_t size() const { return by_campaign_.size(); }
+  std::size_t size() const { return held_.size(); }
 
  private:
+  struct Held {
+    Waiter waiter;
+    std::multimap<std::int64_t, std::uint64_t>::iterator campaign_entry;
+    std::multimap<Clock::time_point, std::uint64_t>::iterator deadline_entry;
+  };
+
   std::size_t capacity_;
-  std::multimap<std::int64_t, Waiter> by_campaign_;
+  std::uint64_t next_id_ = 0;
+  std::map<std::uint64_t, Held> held_;  ///< by parking order
+  std::multimap<std::int64_t, std::uint64_t> by_campaign_;
+  std::multimap<Clock::time_point, std::uint64_t> by_deadline_;
 };
 
 }  // namespace tcopt::coordinator

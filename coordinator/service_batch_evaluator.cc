@@ -51,15 +51,10 @@ struct ServiceBatchEvaluator::Impl {
 
   /// One results request: whatever the campaign completed since the last one, the reply
   /// held by the coordinator up to `wait_s` until something came in (long poll). True when
-  /// it brought results or the wait was used up: asking again at once is then right.
+  /// asking again at once is right (ServiceClient::HeldResults::answered).
   bool poll(std::int64_t campaign, Received& r, double wait_s = 0.0) {
-    const auto asked = std::chrono::steady_clock::now();
-    auto page = client->results(campaign, r.cursor, wait_s);
+    auto [page, answered] = client->held_results(campaign, r.cursor, wait_s);
     r.cursor = page.next_seq;
-    const bool answered =
-        !page.results.empty() ||
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count() >=
-            0.5 * wait_s;
     for (auto& result : page.results) {
       const std::int64_t index = result.index;
       if (index >= r.sets) {

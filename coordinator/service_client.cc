@@ -144,6 +144,16 @@ proto::ResultsReply ServiceClient::results(std::int64_t campaign, std::int64_t a
   return expect<proto::ResultsReply>(
       request(proto::ResultsRequest{campaign, after_seq, wait_s}, wait_s));
 }
+ServiceClient::HeldResults ServiceClient::held_results(std::int64_t campaign,
+                                                       std::int64_t after_seq, double wait_s) {
+  wait_s = std::clamp(wait_s, 0.0, proto::kMaxResultsWaitS);
+  const auto asked = std::chrono::steady_clock::now();
+  HeldResults held{results(campaign, after_seq, wait_s), false};
+  const double took_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+  held.answered = !held.reply.results.empty() || took_s >= 0.5 * wait_s;
+  return held;
+}
 proto::CancelReply ServiceClient::cancel(std::int64_t campaign) {
   return expect<proto::CancelReply>(request(proto::CancelRequest{campaign}));
 }
@@ -161,10 +171,7 @@ std::vector<proto::CampaignResult> ServiceClient::wait_for_results(
   for (;;) {
     const double left_s =
         std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    const auto asked = std::chrono::steady_clock::now();
-    auto page = results(campaign, cursor, std::clamp(left_s, 0.0, kResultsWaitS));
-    const double took_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+    auto [page, answered] = held_results(campaign, cursor, std::clamp(left_s, 0.0, kResultsWaitS));
     cursor = page.next_seq;
     for (auto& r : page.results) {
       if (on_result) on_result(r);
@@ -180,11 +187,7 @@ std::vector<proto::CampaignResult> ServiceClient::wait_for_results(
                                std::to_string(timeout_s) + " s (" + std::to_string(all.size()) +
                                " results)");
     }
-    // The coordinator held the request until a result came in or the wait was up: ask
-    // again at once. An empty reply that came back early means it did not hold it (it
-    // holds a limited number): then wait `poll_s` before asking again.
-    if (page.results.empty() && took_s < 0.5 * kResultsWaitS)
-      std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
+    if (!answered) std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
   }
 }
 

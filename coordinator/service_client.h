@@ -47,6 +47,16 @@ class ServiceClient {
   /// proto::kMaxResultsWaitS) the coordinator may hold the reply until one comes in or
   /// `wait_s` has passed (long poll): an empty reply then means none came.
   proto::ResultsReply results(std::int64_t campaign, std::int64_t after_seq, double wait_s = 0.0);
+
+  /// results() with the long poll's verdict on what to do next.
+  struct HeldResults {
+    proto::ResultsReply reply;
+    /// True when the reply brought results or was held for (half) the wait: ask again at
+    /// once. False when it came back empty early, as when the coordinator holds its limit of
+    /// requests already: pause before asking again.
+    bool answered = false;
+  };
+  HeldResults held_results(std::int64_t campaign, std::int64_t after_seq, double wait_s);
   proto::CancelReply cancel(std::int64_t campaign);
 
   /// How long wait_for_results() and the optimisers' evaluators let the coordinator hold a
