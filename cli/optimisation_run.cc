@@ -43,16 +43,16 @@ coordinator::LogEntry with_full_coefficients(coordinator::LogEntry entry,
   return entry;
 }
 
-/// Simulates the curves of free vector `x` as `tcopt simulate` does, into `dir`.
+/// Simulates the curves of free vector `x` as `tcopt simulate` writes them, into `dir`, without
+/// the figure (simulation_plot()).
 SimulationOutput record_curve(const PreparedOptimisation& p, cases::Case c,
-                              const std::vector<double>& x, const std::filesystem::path& dir,
-                              bool plot) {
+                              const std::vector<double>& x, const std::filesystem::path& dir) {
   if (p.transitions->sharing() == coordinator::CoefficientSharing::kShared) {
-    return write_simulation(c, p.transitions->full(x), dir, plot);
+    return write_simulation(c, p.transitions->full(x), dir, false);
   }
   // One vector per simulation cannot express separate curves: they go into the route.
   c.route = p.transitions->route_with(c.route, x);
-  return write_simulation(c, {}, dir, plot);
+  return write_simulation(c, {}, dir, false);
 }
 
 /// The conditions' job cases, and the checks of what the optimisation section says of them.
@@ -280,6 +280,7 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
     report["aggregate"] = std::string(coordinator::to_string(p.aggregate));
   }
 
+  std::vector<PlotRequest> simulation_plots;
   if (o.record) {
     // The initial and the optimum curves, simulated as `tcopt simulate` writes them; the two
     // runs are independent, so they run side by side.
@@ -295,12 +296,14 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
     for (std::size_t c = 0; c < recorded.size(); ++c) {
       SimulationOutput initial_run, best_run;
       std::thread initial_thread([&] {
-        initial_run = record_curve(p, recorded[c], result.initial.coefficients,
-                                   dir / "initial" / sub[c], o.plot);
+        initial_run =
+            record_curve(p, recorded[c], result.initial.coefficients, dir / "initial" / sub[c]);
       });
-      best_run =
-          record_curve(p, recorded[c], result.best.coefficients, dir / "optimum" / sub[c], o.plot);
+      best_run = record_curve(p, recorded[c], result.best.coefficients, dir / "optimum" / sub[c]);
       initial_thread.join();
+      // Drawn with the optimisation's figures below, in one go.
+      simulation_plots.push_back(simulation_plot(initial_run));
+      simulation_plots.push_back(simulation_plot(best_run));
       const std::string label = sub[c].empty() ? "" : " (" + sub[c] + ")";
       out << "  initial curve" << label << ": ";
       print_simulation(out, recorded[c], initial_run);
@@ -341,36 +344,33 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
   for (double a : best.coefficients) out << ' ' << a;
   out << "\n  wrote " << steps << ", " << shapes << ", " << optimum << '\n';
   if (o.plot) {
-    const std::string png = (dir / "history.png").string();
     std::string columns;
     for (const auto& n : names) columns += (columns.empty() ? "" : ",") + n;
-    if (run_plot("optimise-history",
-                 {steps, "--out", png, "--coefficients", columns, "--feasibility-tolerance",
-                  std::to_string(p.spec.settings.penalty.feasibility_tolerance), "--title",
-                  p.parsed.name})) {
-      out << "  wrote " << png << '\n';
-    }
-    const std::string search = (dir / "search.png").string();
-    if (run_plot("optimise-search", {shapes, "--out", search, "--title", p.parsed.name})) {
-      out << "  wrote " << search << '\n';
-    }
-    const std::string compare = (dir / "shapes.png").string();
-    if (run_plot("optimise-shapes", {shapes, optimum, "--out", compare})) {
-      out << "  wrote " << compare << '\n';
-    }
+    const auto figure = [&](const std::string& figure, const std::string& png,
+                            std::vector<std::string> args) {
+      args.insert(args.end(), {"--out", (dir / png).string()});
+      return PlotRequest{figure, std::move(args), dir / png};
+    };
+    std::vector<PlotRequest> plots = {
+        figure("optimise-history", "history.png",
+               {steps, "--coefficients", columns, "--feasibility-tolerance",
+                std::to_string(p.spec.settings.penalty.feasibility_tolerance), "--title",
+                p.parsed.name}),
+        figure("optimise-search", "search.png", {shapes, "--title", p.parsed.name}),
+        figure("optimise-shapes", "shapes.png", {shapes, optimum})};
     if (over_conditions) {
-      const std::string png = (dir / "conditions.png").string();
-      if (run_plot("optimise-conditions", {steps, optimum, "--value",
-                                           p.problem.objectives.front().terms.front().value_name,
-                                           "--out", png, "--title", p.parsed.name})) {
-        out << "  wrote " << png << '\n';
-      }
+      plots.push_back(
+          figure("optimise-conditions", "conditions.png",
+                 {steps, optimum, "--value", p.problem.objectives.front().terms.front().value_name,
+                  "--title", p.parsed.name}));
     }
     if (!result.front.empty()) {
-      const std::string front = (dir / "pareto.png").string();
-      if (run_plot("pareto-front", {steps, optimum, "--out", front})) {
-        out << "  wrote " << front << '\n';
-      }
+      plots.push_back(figure("pareto-front", "pareto.png", {steps, optimum}));
+    }
+    plots.insert(plots.end(), simulation_plots.begin(), simulation_plots.end());
+    const std::vector<bool> drawn = run_plots(plots);
+    for (std::size_t i = 0; i < plots.size(); ++i) {
+      if (drawn[i]) out << "  wrote " << plots[i].output.string() << '\n';
     }
   }
   return summary;

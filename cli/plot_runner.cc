@@ -3,16 +3,22 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
-#include <filesystem>
+#include <optional>
+#include <system_error>
 
 #include <spdlog/spdlog.h>
 
 extern char** environ;
 
 namespace tcopt::cli {
+namespace {
 
-bool run_plot(const std::string& figure, const std::vector<std::string>& args) {
+/// Starts `python -m tcopt_plot ARGS...`; nullopt (and a warning naming `what`) when the
+/// interpreter cannot be started.
+std::optional<pid_t> start_plotting(const std::vector<std::string>& plot_args,
+                                    const std::string& what) {
   const char* python_env = std::getenv("TCOPT_PYTHON");
   // Debian's interpreter: the matplotlib package is installed for it, not for others on PATH.
   const std::string python = python_env ? python_env : "/usr/bin/python3";
@@ -21,8 +27,8 @@ bool run_plot(const std::string& figure, const std::vector<std::string>& args) {
       dir_env ? dir_env
               : std::filesystem::path(TCOPT_PLOT_SCRIPT).parent_path().parent_path().string();
 
-  std::vector<std::string> argv_store = {python, "-m", "tcopt_plot", figure};
-  argv_store.insert(argv_store.end(), args.begin(), args.end());
+  std::vector<std::string> argv_store = {python, "-m", "tcopt_plot"};
+  argv_store.insert(argv_store.end(), plot_args.begin(), plot_args.end());
   std::vector<char*> argv;
   for (auto& a : argv_store) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -42,16 +48,65 @@ bool run_plot(const std::string& figure, const std::vector<std::string>& args) {
 
   pid_t pid = 0;
   if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0) {
-    spdlog::warn("plot '{}' skipped: cannot start {}", figure, python);
-    return false;
+    spdlog::warn("plot '{}' skipped: cannot start {}", what, python);
+    return std::nullopt;
   }
+  return pid;
+}
+
+/// True when the process ended with exit status 0.
+bool succeeded(pid_t pid) {
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  return waitpid(pid, &status, 0) >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+}  // namespace
+
+bool run_plot(const std::string& figure, const std::vector<std::string>& args) {
+  std::vector<std::string> plot_args = {figure};
+  plot_args.insert(plot_args.end(), args.begin(), args.end());
+  const auto pid = start_plotting(plot_args, figure);
+  if (!pid) return false;
+  if (!succeeded(*pid)) {
     spdlog::warn("plot '{}' failed (is python3-matplotlib installed?); the data files are written",
                  figure);
     return false;
   }
   return true;
+}
+
+std::vector<bool> run_plots(const std::vector<PlotRequest>& requests, int processes) {
+  std::vector<bool> drawn(requests.size(), false);
+  if (requests.empty()) return drawn;
+  const std::size_t groups =
+      std::min(requests.size(), static_cast<std::size_t>(std::max(1, processes)));
+  std::vector<pid_t> started;
+  for (std::size_t g = 0; g < groups; ++g) {
+    std::vector<std::string> plot_args;
+    std::string what;
+    for (std::size_t i = g; i < requests.size(); i += groups) {
+      std::error_code ignored;
+      std::filesystem::remove(requests[i].output, ignored);
+      if (!plot_args.empty()) plot_args.push_back("--next");
+      plot_args.push_back(requests[i].figure);
+      plot_args.insert(plot_args.end(), requests[i].args.begin(), requests[i].args.end());
+      what += (what.empty() ? "" : ", ") + requests[i].figure;
+    }
+    if (const auto pid = start_plotting(plot_args, what)) started.push_back(*pid);
+  }
+  // A process that fails has still drawn its other figures: each is judged by its file.
+  for (const pid_t pid : started) (void)succeeded(pid);
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    std::error_code ignored;
+    drawn[i] = std::filesystem::exists(requests[i].output, ignored);
+    if (!drawn[i]) {
+      spdlog::warn(
+          "plot '{}' ({}) not drawn (is python3-matplotlib installed?); the data files are "
+          "written",
+          requests[i].figure, requests[i].output.string());
+    }
+  }
+  return drawn;
 }
 
 }  // namespace tcopt::cli

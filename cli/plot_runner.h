@@ -1,5 +1,6 @@
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -11,5 +12,19 @@ namespace tcopt::cli {
 /// A missing interpreter or matplotlib is not fatal: the data files are the result, so this
 /// logs a warning and returns false. Never throws.
 bool run_plot(const std::string& figure, const std::vector<std::string>& args);
+
+/// One figure for run_plots().
+struct PlotRequest {
+  std::string figure;
+  std::vector<std::string> args;
+  std::filesystem::path output;  ///< the file it writes (also passed in `args`)
+};
+
+/// Draws several figures as run_plot() does, in at most `processes` interpreters side by side,
+/// each drawing its share in one run (`FIGURE ARGS... --next FIGURE ARGS...`): an interpreter's
+/// start with matplotlib's import (about 0.4 s here) is paid once per process, not per figure.
+/// Returns, per request, whether its output was written (a stale one is removed first). Logs
+/// a warning for those that were not. Never throws.
+std::vector<bool> run_plots(const std::vector<PlotRequest>& requests, int processes = 2);
 
 }  // namespace tcopt::cli

@@ -45,13 +45,22 @@ void run_simulate(const SimulateOptions& options, int& exit_code) {
   nlohmann::json root = cases::read_self_contained_case(options.case_path);
   if (!root.contains("name")) root["name"] = c.name;
   exit_code = 0;
+  std::vector<PlotRequest> plots;
   for (std::size_t i = 0; i < c.conditions.size(); ++i) {
     const cases::Case k = cases::parse_case(cases::condition_case(root, i), c.name);
     const std::filesystem::path dir = std::filesystem::path(options.out_dir) / c.conditions[i].name;
-    const SimulationOutput o = write_simulation(k, options.coefficients, dir, options.plot);
+    const SimulationOutput o = write_simulation(k, options.coefficients, dir, false);
     std::cout << c.conditions[i].name << " (" << k.speed << " m/s, " << k.vehicle.name << "): ";
     print_simulation(std::cout, k, o);
     if (o.evaluation.run.status != sim::RunStatus::kOk) exit_code = 3;
+    plots.push_back(simulation_plot(o));
+  }
+  // The conditions' figures together, once every run is written.
+  if (options.plot) {
+    const std::vector<bool> drawn = run_plots(plots);
+    for (std::size_t i = 0; i < plots.size(); ++i) {
+      if (drawn[i]) std::cout << "  wrote " << plots[i].output.string() << '\n';
+    }
   }
 }
 

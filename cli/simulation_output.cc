@@ -124,13 +124,18 @@ SimulationOutput write_simulation(const cases::Case& c, std::span<const double> 
     if (!file) throw std::runtime_error("cannot write " + o.summary_json.string());
   }
   if (plot) {
-    const std::filesystem::path png = out / "simulation.png";
-    if (run_plot("simulation", {"--csv", o.history_csv.string(), "--summary",
-                                o.summary_json.string(), "--out", png.string()})) {
-      o.plot_png = png;
-    }
+    const PlotRequest request = simulation_plot(o);
+    if (run_plot(request.figure, request.args)) o.plot_png = request.output;
   }
   return o;
+}
+
+PlotRequest simulation_plot(const SimulationOutput& o) {
+  const std::filesystem::path png = o.history_csv.parent_path() / "simulation.png";
+  return {"simulation",
+          {"--csv", o.history_csv.string(), "--summary", o.summary_json.string(), "--out",
+           png.string()},
+          png};
 }
 
 void print_simulation(std::ostream& out, const cases::Case& c, const SimulationOutput& o) {

@@ -5,6 +5,7 @@
 #include <span>
 #include <string>
 
+#include "cli/plot_runner.h"
 #include "common/case/case.h"
 #include "common/sim/evaluate.h"
 
@@ -25,6 +26,9 @@ struct SimulationOutput {
 /// Creates `out_dir`. Throws InputError for invalid coefficients.
 SimulationOutput write_simulation(const cases::Case& c, std::span<const double> coefficients,
                                   const std::filesystem::path& out_dir, bool plot);
+
+/// The figure DIR/simulation.png of a run written by write_simulation(), for run_plots().
+PlotRequest simulation_plot(const SimulationOutput& output);
 
 /// The simulate command's report of one run: status, QF1..QF9 and the files written.
 void print_simulation(std::ostream& out, const cases::Case& c, const SimulationOutput& output);

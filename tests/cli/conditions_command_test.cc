@@ -30,8 +30,14 @@ nlohmann::json read(const std::filesystem::path& p) {
 TEST(ConditionsCommand, SimulateWritesEveryConditionAndAConditionIsItsOwnCase) {
   const auto dir = fresh_dir("conditions_simulate");
   const auto run = run_tcopt("simulate " + source_path("tests/data/short-route-conditions.json") +
-                             " --no-plot --out " + dir.string());
+                             " --out " + dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
+  // Each condition's figure, drawn together once both runs are written.
+  for (const char* condition : {"fast", "empty"}) {
+    const auto png = dir / condition / "simulation.png";
+    EXPECT_TRUE(std::filesystem::file_size(png) > 0) << png;
+    EXPECT_NE(run.output.find("wrote " + png.string()), std::string::npos) << run.output;
+  }
   const auto fast = read(dir / "fast" / "summary.json");
   const auto empty = read(dir / "empty" / "summary.json");
   EXPECT_EQ(fast["status"], "ok");

@@ -39,9 +39,17 @@ TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
   const std::string objective_name =
       nlohmann::json::parse(std::ifstream(case_file))["optimisation"]["objective"];
   const auto dir = fresh_dir("optimise_short");
-  const auto run =
-      run_tcopt("optimise " + case_file + " --workers 2 --no-plot --out " + dir.string());
+  const auto run = run_tcopt("optimise " + case_file + " --workers 2 --out " + dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
+  // The figures, drawn together by two plotting processes after the runs are recorded.
+  for (const char* png : {"history.png", "search.png", "shapes.png", "initial/simulation.png",
+                          "optimum/simulation.png"}) {
+    std::ifstream in(dir / png, std::ios::binary);
+    char magic[4] = {};
+    in.read(magic, 4);
+    EXPECT_TRUE(in && std::string(magic + 1, 3) == "PNG") << png;
+    EXPECT_NE(run.output.find("wrote " + (dir / png).string()), std::string::npos) << png;
+  }
 
   std::ifstream file(dir / "optimum.json");
   ASSERT_TRUE(file) << run.output;
@@ -144,9 +152,17 @@ TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
 TEST(OptimiseCommand, CompoundRouteBothTransitionsWithSeparateCoefficients) {
   const std::string case_file = source_path("tests/data/compound-route-optimise.json");
   const auto dir = fresh_dir("optimise_compound");
-  const auto run =
-      run_tcopt("optimise " + case_file + " --workers 2 --no-plot --out " + dir.string());
+  const auto run = run_tcopt("optimise " + case_file + " --workers 2 --out " + dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
+  // The figures, drawn together by two plotting processes after the runs are recorded.
+  for (const char* png : {"history.png", "search.png", "shapes.png", "initial/simulation.png",
+                          "optimum/simulation.png"}) {
+    std::ifstream in(dir / png, std::ios::binary);
+    char magic[4] = {};
+    in.read(magic, 4);
+    EXPECT_TRUE(in && std::string(magic + 1, 3) == "PNG") << png;
+    EXPECT_NE(run.output.find("wrote " + (dir / png).string()), std::string::npos) << png;
+  }
   const auto optimum = nlohmann::json::parse(std::ifstream(dir / "optimum.json"));
   EXPECT_EQ(optimum["coefficient_sharing"], "separate");
   EXPECT_EQ(optimum["transitions"], nlohmann::json({"route.sections[1].transition.shape",

@@ -101,6 +101,31 @@ TEST(OptimisePlots, HistoryAndParetoFrontAreDrawn) {
   EXPECT_NE(run_plot({"optimise-history", (dir / "steps.csv").string(), "--coefficients", "x0,nope",
                       "--out", (dir / "bad.png").string()}),
             0);
+  // Several figures in one run (--next): a failing one is reported and the others are drawn.
+  EXPECT_NE(run_plot({"optimise-history",
+                      (dir / "steps.csv").string(),
+                      "--coefficients",
+                      "x0,x1",
+                      "--out",
+                      (dir / "first.png").string(),
+                      "--next",
+                      "optimise-history",
+                      (dir / "steps.csv").string(),
+                      "--coefficients",
+                      "x0,nope",
+                      "--out",
+                      (dir / "bad.png").string(),
+                      "--next",
+                      "optimise-history",
+                      (dir / "steps.csv").string(),
+                      "--coefficients",
+                      "x1",
+                      "--out",
+                      (dir / "third.png").string()}),
+            0);
+  EXPECT_TRUE(is_png(dir / "first.png"));
+  EXPECT_TRUE(is_png(dir / "third.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 
   OptimisationProblem p = box_problem({-1.0, -1.0}, {3.0, 1.0}, {0.5, 0.5});
   p.objectives = {single_value_objective("f1"), single_value_objective("f2")};
