@@ -1,0 +1,191 @@
+// Client requests: submissions, status, results (held open for the long poll), cancels;
+// every message decoded and validated before it touches the store.
+
+#include "coordinator/broker_impl.h"
+
+namespace tcopt::coordinator {
+
+using namespace broker_internal;
+
+std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& client,
+                                                           std::string_view text,
+                                                           ResultWaiters::Waiter* park) {
+  proto::Message m;
+  try {
+    m = proto::decode(text);
+  } catch (const proto::ProtocolError& e) {
+    ++counters.refused;
+    refusals.note(std::string("refused a client request: ") + e.code() + ": " + e.what());
+    return proto::Error{e.code(), e.what()};
+  }
+  if (auto* submit = std::get_if<proto::SubmitRequest>(&m)) {
+    const auto sets =
+        submit->sweep.empty() ? submit->coefficient_sets : proto::expand_sweep(submit->sweep);
+    CampaignCreated created;
+    try {
+      // The case is checked with the first set; a later set the model cannot take
+      // becomes an invalid_input result of its own, so a batch never loses an entry.
+      evaluator->check(submit->case_content, sets.front());
+      std::function<void()> fault;
+      if (options.fault_kill_in_submission > 0 &&
+          ++submissions == options.fault_kill_in_submission) {
+        fault = [n = sets.size()] {
+          spdlog::warn(
+              "coordinator: fault injection: killed inside a submission of {} set(s), "
+              "written and not committed",
+              n);
+          spdlog::default_logger()->flush();
+          std::raise(SIGKILL);
+        };
+      }
+      // The codec allows `bounds` only with coefficient_sets, one per set.
+      std::vector<std::optional<proto::Bound>> bounds = submit->bounds;
+      if (submit->bound) bounds.assign(sets.size(), submit->bound);
+      created =
+          store.create_campaign(submit->case_content, sets, submit->idempotency_key, fault, bounds);
+    } catch (const InputError& e) {
+      ++counters.refused;
+      refusals.note(std::string("refused a submission: ") + proto::printable(e.what()));
+      return proto::Error{std::string(proto::error_code::kInvalid), e.what()};
+    }
+    if (created.repeated) {
+      spdlog::info("coordinator: campaign {} submitted again (same idempotency key); nothing added",
+                   created.campaign);
+    } else {
+      spdlog::info("coordinator: campaign {} submitted: {} job(s), {} from the store, case {}",
+                   created.campaign, created.jobs, created.from_store,
+                   created.case_hash.substr(0, 12));
+    }
+    for (auto& job : created.queued) {
+      job.submitter = "client " + client;
+      job.priority = submit->priority;
+      enqueue(std::move(job), false);
+    }
+    return proto::SubmitReply{created.campaign, created.jobs, created.from_store,
+                              created.case_hash};
+  }
+  if (auto* status = std::get_if<proto::StatusRequest>(&m); status && status->campaign == 0) {
+    proto::StatusReply s = counters;
+    if (zap) s.refused += zap->refused() + worker_monitor->refused() + api_monitor->refused();
+    s.running = static_cast<std::int64_t>(running.size());
+    s.queued = static_cast<std::int64_t>(queued_ids.size());
+    s.total = s.running + s.queued;
+    s.workers = static_cast<std::int64_t>(workers.size());
+    s.dispatch_p50_us = dispatch_latency.quantile_us(0.5);
+    s.dispatch_p99_us = dispatch_latency.quantile_us(0.99);
+    s.queue_wait_p50_us = queue_wait.quantile_us(0.5);
+    s.queue_wait_p99_us = queue_wait.quantile_us(0.99);
+    s.held_requests = static_cast<std::int64_t>(waiting_requests.size());
+    return s;
+  }
+  if (auto* status = std::get_if<proto::StatusRequest>(&m)) {
+    auto s = store.status(status->campaign);
+    if (!s) return campaign_not_found(status->campaign);
+    for (const auto& [id, entry] : running) {
+      if (entry.job.campaign == status->campaign) ++s->running;
+    }
+    s->queued -= s->running;
+    s->workers = static_cast<std::int64_t>(workers.size());
+    return *s;
+  }
+  if (auto* results = std::get_if<proto::ResultsRequest>(&m)) {
+    auto r = store.results(results->campaign, results->after_seq, false);
+    if (!r) return campaign_not_found(results->campaign);
+    if (r->results.empty() && !r->complete && results->wait_s > 0.0 && park) {
+      *park = {{}, results->campaign, results->after_seq, Clock::now() + seconds(results->wait_s)};
+      return std::nullopt;
+    }
+    return *r;
+  }
+  if (auto* progress = std::get_if<proto::ProgressReport>(&m)) {
+    try {
+      if (publisher) publisher->record(*progress);
+    } catch (const InputError& e) {
+      ++counters.refused;
+      return proto::Error{std::string(proto::error_code::kInvalid), e.what()};
+    }
+    return proto::ProgressReply{progress->study};
+  }
+  if (auto* cancel = std::get_if<proto::CancelRequest>(&m)) {
+    std::set<std::int64_t> running_ids;
+    for (const auto& [id, entry] : running) {
+      if (entry.job.campaign == cancel->campaign) running_ids.insert(id);
+    }
+    const auto ids = store.cancel_campaign(cancel->campaign, running_ids);
+    if (!ids) return campaign_not_found(cancel->campaign);
+    for (const auto id : *ids) queued_ids.erase(id);
+    spdlog::info("coordinator: campaign {} cancelled: {} job(s) will not run", cancel->campaign,
+                 ids->size());
+    return proto::CancelReply{cancel->campaign, static_cast<std::int64_t>(ids->size())};
+  }
+  ++counters.refused;
+  refusals.note("unexpected '" + std::string(proto::type_name(m)) + "' on the client API");
+  return proto::Error{std::string(proto::error_code::kUnexpected),
+                      "the client API does not accept '" + std::string(proto::type_name(m)) + "'"};
+}
+
+void Broker::Impl::on_api_frames(std::vector<zmq::message_t> frames) {
+  if (frames.empty()) return;
+  // A REQ client's request arrives as [routing id, empty, body]; the reply must carry the
+  // same envelope, or the REQ socket never sees it.
+  std::vector<zmq::message_t> envelope;
+  envelope.emplace_back(frames[0].data(), frames[0].size());
+  const bool delimited = frames.size() >= 2 && frames[1].size() == 0;
+  if (delimited) envelope.emplace_back();
+  if (!delimited || frames.size() != 3) {
+    ++counters.refused;
+    refusals.note("client message of " + std::to_string(frames.size() - 1) +
+                  " frame(s) refused (expected one request frame from a REQ socket)");
+    reply(envelope, proto::Error{std::string(proto::error_code::kInvalid),
+                                 "a request is one frame sent by a REQ socket"});
+    return;
+  }
+  std::optional<proto::Message> answer;
+  ResultWaiters::Waiter park;
+  try {
+    answer = on_api_request(frames[0].to_string(), frames[2].to_string_view(), &park);
+  } catch (const std::exception& e) {
+    spdlog::error("coordinator: request failed: {}", proto::printable(e.what()));
+    answer = proto::Error{std::string(proto::error_code::kInternal), proto::printable(e.what())};
+  }
+  if (!answer) {
+    for (const auto& frame : envelope) park.envelope.push_back(frame.to_string());
+    const std::int64_t campaign = park.campaign, after_seq = park.after_seq;
+    if (waiting_requests.park(std::move(park))) return;
+    // Too many held already: this one is answered now (empty, not complete).
+    answer = store.results(campaign, after_seq, false).value();
+  }
+  reply(envelope, *answer);
+}
+
+void Broker::Impl::answer_waiting() {
+  const std::set<std::int64_t> changed = store.take_changed_campaigns();
+  if (waiting_requests.size() == 0) return;
+  for (auto& w : waiting_requests.take_due(changed, Clock::now())) {
+    std::vector<zmq::message_t> envelope;
+    for (const auto& frame : w.envelope) envelope.emplace_back(frame.data(), frame.size());
+    try {
+      auto r = store.results(w.campaign, w.after_seq, false);
+      if (r) {
+        reply(envelope, *r);
+      } else {
+        reply(envelope, campaign_not_found(w.campaign));
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("coordinator: answering a held results request failed: {}",
+                    proto::printable(e.what()));
+      reply(envelope,
+            proto::Error{std::string(proto::error_code::kInternal), proto::printable(e.what())});
+    }
+  }
+}
+
+void Broker::Impl::read_api_messages() {
+  for (int n = 0; n < kMessagesPerTurn; ++n) {
+    auto frames = transport::receive_multipart(api_socket);
+    if (frames.empty()) return;
+    on_api_frames(std::move(frames));
+  }
+}
+
+}  // namespace tcopt::coordinator
