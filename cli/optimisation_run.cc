@@ -349,7 +349,7 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
     const auto figure = [&](const std::string& figure, const std::string& png,
                             std::vector<std::string> args) {
       args.insert(args.end(), {"--out", (dir / png).string()});
-      return PlotRequest{figure, std::move(args), dir / png};
+      return PlotRequest{figure, std::move(args), {dir / png}};
     };
     std::vector<PlotRequest> plots = {
         figure("optimise-history", "history.png",
@@ -370,7 +370,7 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
     plots.insert(plots.end(), simulation_plots.begin(), simulation_plots.end());
     const std::vector<bool> drawn = run_plots(plots);
     for (std::size_t i = 0; i < plots.size(); ++i) {
-      if (drawn[i]) out << "  wrote " << plots[i].output.string() << '\n';
+      if (drawn[i]) out << "  wrote " << plots[i].outputs.front().string() << '\n';
     }
   }
   return summary;

@@ -85,8 +85,10 @@ std::vector<bool> run_plots(const std::vector<PlotRequest>& requests, int proces
     std::vector<std::string> plot_args;
     std::string what;
     for (std::size_t i = g; i < requests.size(); i += groups) {
-      std::error_code ignored;
-      std::filesystem::remove(requests[i].output, ignored);
+      for (const auto& output : requests[i].outputs) {
+        std::error_code ignored;
+        std::filesystem::remove(output, ignored);
+      }
       if (!plot_args.empty()) plot_args.push_back("--next");
       plot_args.push_back(requests[i].figure);
       plot_args.insert(plot_args.end(), requests[i].args.begin(), requests[i].args.end());
@@ -97,13 +99,15 @@ std::vector<bool> run_plots(const std::vector<PlotRequest>& requests, int proces
   // A process that fails has still drawn its other figures: each is judged by its file.
   for (const pid_t pid : started) (void)succeeded(pid);
   for (std::size_t i = 0; i < requests.size(); ++i) {
-    std::error_code ignored;
-    drawn[i] = std::filesystem::exists(requests[i].output, ignored);
+    drawn[i] = !requests[i].outputs.empty();
+    for (const auto& output : requests[i].outputs) {
+      std::error_code ignored;
+      drawn[i] = drawn[i] && std::filesystem::exists(output, ignored);
+    }
     if (!drawn[i]) {
       spdlog::warn(
-          "plot '{}' ({}) not drawn (is python3-matplotlib installed?); the data files are "
-          "written",
-          requests[i].figure, requests[i].output.string());
+          "plot '{}' not drawn (is python3-matplotlib installed?); the data files are written",
+          requests[i].figure);
     }
   }
   return drawn;

@@ -17,14 +17,14 @@ bool run_plot(const std::string& figure, const std::vector<std::string>& args);
 struct PlotRequest {
   std::string figure;
   std::vector<std::string> args;
-  std::filesystem::path output;  ///< the file it writes (also passed in `args`)
+  std::vector<std::filesystem::path> outputs;  ///< the files it writes (also named in `args`)
 };
 
 /// Draws several figures as run_plot() does, in at most `processes` interpreters side by side,
 /// each drawing its share in one run (`FIGURE ARGS... --next FIGURE ARGS...`): an interpreter's
 /// start with matplotlib's import (about 0.4 s here) is paid once per process, not per figure.
-/// Returns, per request, whether its output was written (a stale one is removed first). Logs
-/// a warning for those that were not. Never throws.
+/// Returns, per request, whether all its outputs were written (stale ones are removed first).
+/// Logs a warning for those that were not. Never throws.
 std::vector<bool> run_plots(const std::vector<PlotRequest>& requests, int processes = 2);
 
 }  // namespace tcopt::cli

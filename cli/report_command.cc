@@ -49,9 +49,18 @@ std::vector<std::string> run_report_optimisations(
   return errors;
 }
 
+/// The report's figures through run_plots(): together, in two plotting processes.
+std::vector<bool> draw_report_figures(
+    const std::vector<coordinator::report::FigureRequest>& figures) {
+  std::vector<PlotRequest> plots;
+  for (const auto& f : figures) plots.push_back({f.figure, f.args, f.outputs});
+  return run_plots(plots);
+}
+
 int run_report_command(const coordinator::report::ReportOptions& o) {
   try {
-    const auto summary = coordinator::report::run_report(o, run_plot, run_report_optimisations);
+    const auto summary =
+        coordinator::report::run_report(o, draw_report_figures, run_report_optimisations);
     std::cout << "report: " << summary.outcomes.size() << " case(s) in "
               << coordinator::report::format_value(summary.wall_time_s, 4) << " s\n";
     for (const auto& c : summary.outcomes) {

@@ -59,7 +59,7 @@ void run_simulate(const SimulateOptions& options, int& exit_code) {
   if (options.plot) {
     const std::vector<bool> drawn = run_plots(plots);
     for (std::size_t i = 0; i < plots.size(); ++i) {
-      if (drawn[i]) std::cout << "  wrote " << plots[i].output.string() << '\n';
+      if (drawn[i]) std::cout << "  wrote " << plots[i].outputs.front().string() << '\n';
     }
   }
 }

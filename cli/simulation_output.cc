@@ -125,7 +125,7 @@ SimulationOutput write_simulation(const cases::Case& c, std::span<const double> 
   }
   if (plot) {
     const PlotRequest request = simulation_plot(o);
-    if (run_plot(request.figure, request.args)) o.plot_png = request.output;
+    if (run_plot(request.figure, request.args)) o.plot_png = request.outputs.front();
   }
   return o;
 }
@@ -135,7 +135,7 @@ PlotRequest simulation_plot(const SimulationOutput& o) {
   return {"simulation",
           {"--csv", o.history_csv.string(), "--summary", o.summary_json.string(), "--out",
            png.string()},
-          png};
+          {png}};
 }
 
 void print_simulation(std::ostream& out, const cases::Case& c, const SimulationOutput& o) {

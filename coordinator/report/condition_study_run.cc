@@ -50,7 +50,7 @@ std::vector<ReportOptimisation> ConditionStudyRun::optimisations() const {
 
 std::string ConditionStudyRun::finish(const std::vector<std::string>& errors,
                                       std::chrono::steady_clock::time_point deadline,
-                                      const DrawFigure& draw, const fs::path& figures,
+                                      FigureBatch& batch, const fs::path& figures,
                                       std::vector<std::string>& failures) {
   const std::size_t before = failures.size();
   std::vector<CaseOutcome> outcomes;
@@ -126,11 +126,11 @@ std::string ConditionStudyRun::finish(const std::vector<std::string>& errors,
   const fs::path csv = directory_ / "cross-table.csv";
   write_cross_table_csv(table, csv.string());
   const std::string figure = condition_study_section(plan_.section).figure;
-  if (!draw("report-cross-table", {"--csv", csv.string(), "--value", table.value_name, "--out",
-                                   (figures / figure).string()})) {
-    failures.push_back("figure " + figure);
-    return "";
-  }
+  batch.add(
+      {"report-cross-table",
+       {"--csv", csv.string(), "--value", table.value_name, "--out", (figures / figure).string()},
+       {figures / figure}},
+      "figure " + figure);
   return condition_study_markdown(table, plan_.name, "figures/" + figure);
 }
 

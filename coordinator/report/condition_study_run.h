@@ -26,10 +26,11 @@ class ConditionStudyRun {
   std::vector<ReportOptimisation> optimisations() const;
   /// After the optimisations ran (`errors`: one per optimisations() entry, "" when it
   /// succeeded), simulates each optimum and the initial curve under every condition (until
-  /// `deadline`), writes the cross table and draws `figures`/ the section's figure.
-  /// Appends what failed to `failures`; returns the section's Markdown ("" after a failure).
+  /// `deadline`), writes the cross table and queues `figures`/ the section's figure in
+  /// `batch`. Appends what failed to `failures`; returns the section's Markdown ("" after a
+  /// failure).
   std::string finish(const std::vector<std::string>& errors,
-                     std::chrono::steady_clock::time_point deadline, const DrawFigure& draw,
+                     std::chrono::steady_clock::time_point deadline, FigureBatch& batch,
                      const std::filesystem::path& figures, std::vector<std::string>& failures);
   /// Copies every optimisation's steps.csv and optimum.json, and the cross table, to
   /// `out`/results-data/.

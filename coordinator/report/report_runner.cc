@@ -159,7 +159,7 @@ void ReportOptions::validate() const {
   require_in_range("--timeout-s", timeout_s, 1.0, 1.0e6);
 }
 
-ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw,
+ReportSummary run_report(const ReportOptions& o, const DrawFigures& draw,
                          const RunOptimisations& run_optimisations) {
   o.validate();
   const auto started = Clock::now();
@@ -313,16 +313,18 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw,
   // The search of every case (curvature, cant and ramp of every tested curve, from the
   // optimisation's own shapes.csv) and Fig. 7.
   const fs::path figures = staging / "figures";
+  FigureBatch batch;  // drawn together once every part has its data
   for (std::size_t i = 0; i < plan.cases.size(); ++i) {
     const PlannedCase& pc = plan.cases[i];
     const std::string png = "search-" + pc.name + ".png";
     const std::string title = (pc.figure.empty() ? "" : pc.figure + " analogue: ") + pc.name;
-    if (!draw("report-search", {"--shapes", (running[i].directory / "shapes.csv").string(),
-                                "--steps", (running[i].directory / "steps.csv").string(),
-                                "--optimum", (running[i].directory / "optimum.json").string(),
-                                "--title", title, "--out", (figures / png).string()})) {
-      failures.push_back("figure " + png);
-    }
+    batch.add({"report-search",
+               {"--shapes", (running[i].directory / "shapes.csv").string(), "--steps",
+                (running[i].directory / "steps.csv").string(), "--optimum",
+                (running[i].directory / "optimum.json").string(), "--title", title, "--out",
+                (figures / png).string()},
+               {figures / png}},
+              "figure " + png);
     data.figures["search:" + pc.name] = "figures/" + png;
   }
   if (!plan.shape_curves.empty()) {
@@ -343,10 +345,11 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw,
     const fs::path csv = staging / "runs" / "optimum-shapes.csv";
     try {
       write_selected_shapes(curves, csv.string());
-      if (!draw("report-shapes", {"--csv", csv.string(), "--labels", labels, "--out",
-                                  (figures / "fig7-shapes.png").string()})) {
-        failures.push_back("figure fig7-shapes.png");
-      }
+      batch.add({"report-shapes",
+                 {"--csv", csv.string(), "--labels", labels, "--out",
+                  (figures / "fig7-shapes.png").string()},
+                 {figures / "fig7-shapes.png"}},
+                "figure fig7-shapes.png");
     } catch (const std::exception& e) {
       failures.push_back(std::string("figure fig7-shapes.png: ") + e.what());
     }
@@ -375,14 +378,15 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw,
       transition = format_number(route.section_begin(s)) + "," +
                    format_number(route.section_begin(s) + route.section_length(s));
     }
-    if (failures.empty() &&
-        !draw("report-dynamics",
-              {"--initial", (dynamics->first.directory / "history.csv").string(), "--optimum",
-               (dynamics->second.directory / "history.csv").string(), "--label-optimum", label,
-               "--transition-m", transition, "--out-displacements",
-               (figures / "fig8-displacements.png").string(), "--out-accelerations",
-               (figures / "fig9-accelerations.png").string()})) {
-      failures.push_back("figures fig8-displacements.png, fig9-accelerations.png");
+    if (failures.empty()) {
+      batch.add({"report-dynamics",
+                 {"--initial", (dynamics->first.directory / "history.csv").string(), "--optimum",
+                  (dynamics->second.directory / "history.csv").string(), "--label-optimum", label,
+                  "--transition-m", transition, "--out-displacements",
+                  (figures / "fig8-displacements.png").string(), "--out-accelerations",
+                  (figures / "fig9-accelerations.png").string()},
+                 {figures / "fig8-displacements.png", figures / "fig9-accelerations.png"}},
+                "figures fig8-displacements.png, fig9-accelerations.png");
     }
     data.figures["displacements"] = "figures/fig8-displacements.png";
     data.figures["accelerations"] = "figures/fig9-accelerations.png";
@@ -397,8 +401,9 @@ ReportSummary run_report(const ReportOptions& o, const DrawFigure& draw,
     const std::vector<std::string> study_errors(at(first), at(first + count));
     first += count;
     data.condition_studies[plan.condition_studies[k].section] =
-        studies[k].finish(study_errors, deadline, draw, figures, failures);
+        studies[k].finish(study_errors, deadline, batch, figures, failures);
   }
+  batch.draw(draw, failures);
   if (!failures.empty()) fail(std::to_string(failures.size()) + " part(s) of the report failed");
 
   const double wall_time_s = seconds_since(started);

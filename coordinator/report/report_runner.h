@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coordinator/report/case_outcome.h"
+#include "coordinator/report/figure_batch.h"
 
 namespace tcopt::coordinator::report {
 
@@ -45,9 +46,6 @@ struct ReportOptions {
   void validate() const;
 };
 
-/// Draws one figure (tcopt::cli::run_plot): figure name and arguments; false if it failed.
-using DrawFigure = std::function<bool(const std::string&, const std::vector<std::string>&)>;
-
 /// One case the report optimises: its case file (as `tcopt optimise CASE.json` reads it; the
 /// stem names the case) and the directory its optimisation writes (as `--out DIR`).
 struct ReportOptimisation {
@@ -80,7 +78,7 @@ struct ReportSummary {
 /// and figure succeeded are results.md, figures/ and results-data/ written into `out`.
 /// Throws ReportFailed (naming each failed case and its log, which are kept) otherwise, and
 /// InputError for an invalid plan, template or option.
-ReportSummary run_report(const ReportOptions& options, const DrawFigure& draw,
+ReportSummary run_report(const ReportOptions& options, const DrawFigures& draw,
                          const RunOptimisations& run_optimisations);
 
 }  // namespace tcopt::coordinator::report
