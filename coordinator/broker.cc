@@ -186,7 +186,8 @@ void Broker::run(const std::atomic<bool>& stop) {
       Clock::now() + (b.queued_ids.empty() ? Clock::duration::zero() : b.liveness_limit());
   while (!stop) {
     auto wake_at = b.publisher ? std::min(next_beat, next_snapshot) : next_beat;
-    if (!b.accepted.empty()) wake_at = std::min(wake_at, b.commit_due());
+    if (!b.accepted.empty())
+      wake_at = std::min(wake_at, b.commit_now() ? Clock::now() : b.commit_due());
     if (const auto held_until = b.waiting_requests.next_deadline())
       wake_at = std::min(wake_at, *held_until);
     // Rounded up: a poll that returns before the commit is due would only spin.

@@ -255,6 +255,10 @@ struct Broker::Impl {
   /// commit).
   Clock::time_point commit_due() const { return last_commit + broker_internal::kCommitSpacing; }
 
+  /// With no job running, no result can come to join the group: waiting out the spacing would
+  /// only delay the results a client waits for (the last of an optimiser's batch).
+  bool commit_now() const { return !accepted.empty() && running.empty(); }
+
   void commit_when_due();
 
   void read_worker_turn();

@@ -382,7 +382,8 @@ void Broker::Impl::read_worker_messages() {
 
 void Broker::Impl::commit_when_due() {
   if (accepted.empty()) return;
-  if (accepted.size() >= kMaxCommitGroup || Clock::now() >= commit_due()) commit_results();
+  if (accepted.size() >= kMaxCommitGroup || commit_now() || Clock::now() >= commit_due())
+    commit_results();
 }
 
 void Broker::Impl::read_worker_turn() {
