@@ -2,7 +2,6 @@
 // one transaction, and a coordinator killed after receiving results but before committing
 // them loses none and stores none twice.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <csignal>
 #include <future>
@@ -12,6 +11,7 @@
 
 #include "coordinator/service_batch_evaluator.h"
 #include "tests/service/service_fixture.h"
+#include "tests/support/store_rows.h"
 
 namespace tcopt {
 namespace {
@@ -28,19 +28,7 @@ nlohmann::json synthetic_case(double cost_s) {
 
 /// Rows of one query over the store, read while no coordinator runs.
 std::vector<std::vector<std::int64_t>> query(const std::filesystem::path& store, const char* sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2((store / "campaign.sqlite").c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* q = nullptr;
-  sqlite3_prepare_v2(db, sql, -1, &q, nullptr);
-  std::vector<std::vector<std::int64_t>> rows;
-  while (sqlite3_step(q) == SQLITE_ROW) {
-    std::vector<std::int64_t> row;
-    for (int i = 0; i < sqlite3_column_count(q); ++i) row.push_back(sqlite3_column_int64(q, i));
-    rows.push_back(std::move(row));
-  }
-  sqlite3_finalize(q);
-  sqlite3_close(db);
-  return rows;
+  return test_support::store_rows<std::int64_t>(store, sql);
 }
 
 // The coordinator SIGKILLs itself when it is about to commit its second group of results

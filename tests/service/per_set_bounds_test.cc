@@ -3,38 +3,18 @@
 // sends its trials), each job keeps its own set's bound, and the worker's simulation stops
 // only where its own bound is passed.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <string>
 
 #include "coordinator/service_batch_evaluator.h"
 #include "tests/service/service_fixture.h"
+#include "tests/support/store_rows.h"
 
 namespace tcopt {
 namespace {
 
 using test_support::paper_coefficients;
 using test_support::ServiceUnderTest;
-
-std::vector<std::vector<std::string>> text_rows(const std::filesystem::path& store,
-                                                const char* sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2((store / "campaign.sqlite").c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* q = nullptr;
-  sqlite3_prepare_v2(db, sql, -1, &q, nullptr);
-  std::vector<std::vector<std::string>> rows;
-  while (sqlite3_step(q) == SQLITE_ROW) {
-    std::vector<std::string> row;
-    for (int i = 0; i < sqlite3_column_count(q); ++i) {
-      const unsigned char* t = sqlite3_column_text(q, i);
-      row.emplace_back(t ? reinterpret_cast<const char*>(t) : "");
-    }
-    rows.push_back(std::move(row));
-  }
-  sqlite3_finalize(q);
-  sqlite3_close(db);
-  return rows;
-}
 
 TEST(PerSetBounds, EachTrialOfOneSubmissionStopsAtItsOwnBound) {
   ServiceUnderTest s("per_set_bounds");
@@ -63,8 +43,8 @@ TEST(PerSetBounds, EachTrialOfOneSubmissionStopsAtItsOwnBound) {
   EXPECT_GT(out[2].values.at("QF7"), 0.0);
   EXPECT_LT(out[2].values.at("QF7"), 1000.0);
   // One submission: one campaign, each job with its own set's bound.
-  const auto jobs =
-      text_rows(s.dir() / "store", "SELECT campaign, idx, bound FROM jobs ORDER BY idx");
+  const auto jobs = test_support::store_rows<std::string>(
+      s.dir() / "store", "SELECT campaign, idx, bound FROM jobs ORDER BY idx");
   ASSERT_EQ(jobs.size(), 3u);
   for (const auto& job : jobs) EXPECT_EQ(job[0], jobs[0][0]);
   EXPECT_EQ(jobs[0][2], R"(["QF7",0.0])");
