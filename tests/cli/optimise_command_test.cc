@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/csv_cells.h"
+#include "tests/support/png_file.h"
 #include "tests/support/run_command.h"
 
 namespace tcopt {
@@ -34,6 +35,16 @@ std::size_t column(const std::vector<std::string>& header, const std::string& na
 // A'_i of the seed's Eq. 11, the case's initial curve.
 const std::vector<double> kEq11 = {-0.27777777777777779, 1.25, -2.0, 1.1666666666666667};
 
+/// The figures of an optimisation with recorded runs, drawn together by two plotting processes
+/// after the runs are recorded, each one reported in `output`.
+void expect_figures_written(const std::filesystem::path& dir, const std::string& output) {
+  for (const char* png : {"history.png", "search.png", "shapes.png", "initial/simulation.png",
+                          "optimum/simulation.png"}) {
+    EXPECT_TRUE(test_support::is_png(dir / png)) << png;
+    EXPECT_NE(output.find("wrote " + (dir / png).string()), std::string::npos) << png;
+  }
+}
+
 TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
   const std::string case_file = source_path("tests/data/short-route-optimise.json");
   const std::string objective_name =
@@ -41,15 +52,7 @@ TEST(OptimiseCommand, ShortRouteWithTwoLocalWorkers) {
   const auto dir = fresh_dir("optimise_short");
   const auto run = run_tcopt("optimise " + case_file + " --workers 2 --out " + dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  // The figures, drawn together by two plotting processes after the runs are recorded.
-  for (const char* png : {"history.png", "search.png", "shapes.png", "initial/simulation.png",
-                          "optimum/simulation.png"}) {
-    std::ifstream in(dir / png, std::ios::binary);
-    char magic[4] = {};
-    in.read(magic, 4);
-    EXPECT_TRUE(in && std::string(magic + 1, 3) == "PNG") << png;
-    EXPECT_NE(run.output.find("wrote " + (dir / png).string()), std::string::npos) << png;
-  }
+  expect_figures_written(dir, run.output);
 
   std::ifstream file(dir / "optimum.json");
   ASSERT_TRUE(file) << run.output;
@@ -154,15 +157,7 @@ TEST(OptimiseCommand, CompoundRouteBothTransitionsWithSeparateCoefficients) {
   const auto dir = fresh_dir("optimise_compound");
   const auto run = run_tcopt("optimise " + case_file + " --workers 2 --out " + dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  // The figures, drawn together by two plotting processes after the runs are recorded.
-  for (const char* png : {"history.png", "search.png", "shapes.png", "initial/simulation.png",
-                          "optimum/simulation.png"}) {
-    std::ifstream in(dir / png, std::ios::binary);
-    char magic[4] = {};
-    in.read(magic, 4);
-    EXPECT_TRUE(in && std::string(magic + 1, 3) == "PNG") << png;
-    EXPECT_NE(run.output.find("wrote " + (dir / png).string()), std::string::npos) << png;
-  }
+  expect_figures_written(dir, run.output);
   const auto optimum = nlohmann::json::parse(std::ifstream(dir / "optimum.json"));
   EXPECT_EQ(optimum["coefficient_sharing"], "separate");
   EXPECT_EQ(optimum["transitions"], nlohmann::json({"route.sections[1].transition.shape",

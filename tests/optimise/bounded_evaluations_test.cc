@@ -72,6 +72,20 @@ OptimiserSettings settings(int points) {
   return s;
 }
 
+/// How many entries of `log` are bounded, checking each: logged as failed, status bounded, its
+/// lower bound as the objective and no better than the run's best.
+int bounded_entries(const EvaluationLog& log, const OptimisationResult& run) {
+  int bounded = 0;
+  for (const LogEntry& e : log.entries()) {
+    if (!e.bounded) continue;
+    ++bounded;
+    EXPECT_TRUE(e.failed);
+    EXPECT_EQ(e.status, sim::RunStatus::kBounded);
+    EXPECT_GT(e.objectives.front(), run.best.objectives.front());
+  }
+  return bounded;
+}
+
 TEST(BoundedEvaluations, StoppedAndFullRunsGiveTheSameSearch) {
   for (int points : {2, 3}) {
     StoppingEvaluator stopping(rosenbrock_as_qf7);
@@ -97,17 +111,7 @@ TEST(BoundedEvaluations, StoppedAndFullRunsGiveTheSameSearch) {
     EXPECT_LT(distance(a.best.coefficients, {1.0, 1.0}), 1e-2);
     EXPECT_FALSE(a.best.bounded);
     EXPECT_FALSE(a.best.failed);
-    // Bounded entries are logged as failed with their lower bound as the objective, and no
-    // bounded entry is better than the best.
-    int bounded = 0;
-    for (const LogEntry& e : stopping_log.entries()) {
-      if (!e.bounded) continue;
-      ++bounded;
-      EXPECT_TRUE(e.failed);
-      EXPECT_EQ(e.status, sim::RunStatus::kBounded);
-      EXPECT_GT(e.objectives.front(), a.best.objectives.front());
-    }
-    EXPECT_EQ(bounded, stopping.stopped);
+    EXPECT_EQ(bounded_entries(stopping_log, a), stopping.stopped);
   }
 }
 
@@ -185,14 +189,7 @@ TEST(BoundedEvaluations, OverConditionsStoppedAndFullRunsGiveTheSameSearch) {
     EXPECT_EQ(a.best.objectives, b.best.objectives);
     EXPECT_EQ(a.termination, Termination::kConverged);
     EXPECT_FALSE(a.best.bounded);
-    int bounded = 0;
-    for (const LogEntry& e : stopping_log.entries()) {
-      if (!e.bounded) continue;
-      ++bounded;
-      EXPECT_TRUE(e.failed);
-      EXPECT_GT(e.objectives.front(), a.best.objectives.front());
-    }
-    EXPECT_GT(bounded, 0);
+    EXPECT_GT(bounded_entries(stopping_log, a), 0);
   }
 }
 

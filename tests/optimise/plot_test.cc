@@ -11,10 +11,13 @@
 #include "coordinator/optimise/optimum_report.h"
 #include "coordinator/optimise/shape_table.h"
 #include "tests/optimise/optimiser_test_support.h"
+#include "tests/support/png_file.h"
 #include "tests/support/run_command.h"
 
 namespace tcopt::coordinator::test {
 namespace {
+
+using test_support::is_png;
 
 /// Runs `python3 -m tcopt_plot ARGS` from the source tree's plot/ folder; the exit code.
 int run_plot(const std::vector<std::string>& args) {
@@ -30,13 +33,6 @@ int run_plot(const std::vector<std::string>& args) {
   char buffer[512];
   while (fgets(buffer, sizeof buffer, pipe)) std::cerr << buffer;
   return WEXITSTATUS(pclose(pipe));
-}
-
-bool is_png(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[4] = {};
-  in.read(magic, 4);
-  return in && magic[1] == 'P' && magic[2] == 'N' && magic[3] == 'G';
 }
 
 TEST(OptimisePlots, ConditionsAreDrawnFromTheRunsFiles) {
@@ -102,27 +98,17 @@ TEST(OptimisePlots, HistoryAndParetoFrontAreDrawn) {
                       "--out", (dir / "bad.png").string()}),
             0);
   // Several figures in one run (--next): a failing one is reported and the others are drawn.
-  EXPECT_NE(run_plot({"optimise-history",
-                      (dir / "steps.csv").string(),
-                      "--coefficients",
-                      "x0,x1",
-                      "--out",
-                      (dir / "first.png").string(),
-                      "--next",
-                      "optimise-history",
-                      (dir / "steps.csv").string(),
-                      "--coefficients",
-                      "x0,nope",
-                      "--out",
-                      (dir / "bad.png").string(),
-                      "--next",
-                      "optimise-history",
-                      (dir / "steps.csv").string(),
-                      "--coefficients",
-                      "x1",
-                      "--out",
-                      (dir / "third.png").string()}),
-            0);
+  const auto history = [&](const char* columns, const char* png) {
+    return std::vector<std::string>{
+        "optimise-history",  (dir / "steps.csv").string(), "--coefficients", columns, "--out",
+        (dir / png).string()};
+  };
+  std::vector<std::string> three = history("x0,x1", "first.png");
+  for (const auto& next : {history("x0,nope", "bad.png"), history("x1", "third.png")}) {
+    three.push_back("--next");
+    three.insert(three.end(), next.begin(), next.end());
+  }
+  EXPECT_NE(run_plot(three), 0);
   EXPECT_TRUE(is_png(dir / "first.png"));
   EXPECT_TRUE(is_png(dir / "third.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));

@@ -12,6 +12,7 @@
 
 #include "common/util/json_reader.h"
 #include "tests/support/csv_cells.h"
+#include "tests/support/png_file.h"
 #include "tests/support/run_command.h"
 
 namespace tcopt {
@@ -30,7 +31,7 @@ std::string read_all(const fs::path& p) {
 }
 
 bool is_png(const fs::path& p) {
-  return fs::exists(p) && fs::file_size(p) > 1000 && read_all(p).substr(1, 3) == "PNG";
+  return fs::exists(p) && fs::file_size(p) > 1000 && test_support::is_png(p);
 }
 
 std::string percent_text(double v) {
