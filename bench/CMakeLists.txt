@@ -16,3 +16,9 @@ foreach(source ${sources})
     add_dependencies(${name} tcopt)
   endif()
 endforeach()
+
+# The objective's noise along lines in coefficient space (a timed command with its own main,
+# docs/model.md "Noise of the objective").
+add_executable(objective_noise ${CMAKE_CURRENT_SOURCE_DIR}/objective_noise.cc)
+target_link_libraries(objective_noise PRIVATE tcopt_common)
+target_compile_definitions(objective_noise PRIVATE TCOPT_SOURCE_DIR="${TCOPT_SOURCE_DIR}")

@@ -213,6 +213,8 @@ IntegratorStatistics Integrator::statistics() const {
   if (CVodeGetNumNonlinSolvConvFails(d.cvode, &value) == CV_SUCCESS) {
     s.convergence_failures = value;
   }
+  if (CVodeGetNumNonlinSolvIters(d.cvode, &value) == CV_SUCCESS) s.nonlinear_iterations = value;
+  if (CVodeGetNumLinSolvSetups(d.cvode, &value) == CV_SUCCESS) s.linear_setups = value;
   sunrealtype h = 0.0;
   if (CVodeGetLastStep(d.cvode, &h) == CV_SUCCESS) s.last_step_s = h;
   return s;

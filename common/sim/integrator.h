@@ -18,6 +18,8 @@ struct IntegratorStatistics {
   long long jacobian_evaluations = 0;      ///< dense Jacobians formed
   long long error_test_failures = 0;       ///< rejected steps (local error too large)
   long long convergence_failures = 0;      ///< Newton iterations that did not converge
+  long long nonlinear_iterations = 0;      ///< Newton iterations over every step attempt
+  long long linear_setups = 0;             ///< Newton matrices formed and factored
   double last_step_s = 0.0;                ///< size of the last internal step in s
 };
 

@@ -211,6 +211,7 @@ RunResult run_simulation(const RunInputs& in,
   // the integration only, not on whether a history is written, so runs with and without one
   // give the same QFs.
   long long previous = 0;
+  std::vector<bool> loaded(layout.wheelset_count() * 2 * contact::kMaxContactsPerWheel, false);
   for (long long k = 0;;) {
     const double s = std::min(start + k * set.sample_step_m, end);
     if (k > 0) {
@@ -238,6 +239,14 @@ RunResult run_simulation(const RunInputs& in,
     result.max_body_specific_force_mps2 = std::max(
         result.max_body_specific_force_mps2, std::abs(outputs.body_lateral_specific_force_mps2));
     qf.add(s, quality_integrands(layout, y.data(), ydot.data(), outputs));
+    for (std::size_t i = 0, bit = 0; i < layout.wheelset_count(); ++i) {
+      for (const auto& w : outputs.wheels[i]) {
+        for (const auto& p : w.points) {
+          if (k > 0 && p.active != loaded[bit]) ++result.contact_changes;
+          loaded[bit++] = p.active;
+        }
+      }
+    }
     ++result.samples;
     if (on_output && (k % per_output == 0 || k == samples)) {
       on_output(RunSample{s, integrator.time(), y, ydot, &outputs, &layout});

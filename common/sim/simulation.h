@@ -67,6 +67,10 @@ struct RunResult {
   double max_relative_lateral_m = 0.0;        ///< largest |wheelset lateral relative to its rails|
   double max_body_specific_force_mps2 = 0.0;  ///< largest |body lateral accelerometer reading|
   long long samples = 0;  ///< samples evaluated for the QFs and derailment checks (run_simulation)
+  /// How often a contact point started or stopped carrying load between two consecutive
+  /// samples, summed over every point of every wheel: a diagnostic of the objective's noise
+  /// (bench/objective_noise.cc), not an outcome.
+  long long contact_changes = 0;
 };
 
 /// The sample after grid point `k` (samples lie on the grid of sample_step_m) when the
