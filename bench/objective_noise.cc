@@ -27,14 +27,14 @@
 // A timed command, not a Google Benchmark: one run takes seconds to minutes (every candidate
 // is one simulation). CPU time is that of the simulations' threads.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <array>
-#include <iomanip>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -189,17 +189,16 @@ void simulate(const cases::Case& c, const Transition& tr, Run& r) {
   r.samples = e.run.samples;
   r.contact_changes = e.run.contact_changes;
   const track::Route route(sim::route_with_coefficients(c, r.full));
-  const auto* shape = dynamic_cast<const track::PolynomialTransition*>(
-      route.section_shape(tr.section));
+  const auto* shape =
+      dynamic_cast<const track::PolynomialTransition*>(route.section_shape(tr.section));
   r.trims = shape ? static_cast<int>(shape->trimmed().size()) : 0;
 }
 
 // The classes of the attribution, in the order they are tested.
-const std::vector<std::string> kCauses = {"trimmed pieces",  "contact load changes",
-                                          "error-test fails", "convergence fails",
-                                          "step count",       "Jacobians/set-ups",
-                                          "Newton iterations", "QF samples",
-                                          "none of these"};
+const std::vector<std::string> kCauses = {
+    "trimmed pieces",    "contact load changes", "error-test fails",
+    "convergence fails", "step count",           "Jacobians/set-ups",
+    "Newton iterations", "QF samples",           "none of these"};
 
 int cause(const Run& a, const Run& b) {
   if (a.trims != b.trims) return 0;
@@ -333,7 +332,8 @@ int main(int argc, char** argv) {
               << c.simulation.solver.absolute_tolerance << ", sample_step_m "
               << c.simulation.sample_step_m << ", output_step_m " << c.simulation.output_step_m
               << "\nfree coefficients";
-    for (std::size_t i = 0; i < n; ++i) std::cout << " " << free.names()[i] << " (width " << width[i] << ")";
+    for (std::size_t i = 0; i < n; ++i)
+      std::cout << " " << free.names()[i] << " (width " << width[i] << ")";
     std::cout << "; " << 2 * m + 1 << " candidates per step and line\n" << std::flush;
 
     std::atomic<std::size_t> next{0};
@@ -385,8 +385,7 @@ int main(int argc, char** argv) {
             const double d2 = f[j + 1] - 2.0 * f[j] + f[j - 1];
             sum2 += d2 * d2;
           }
-          noise[h][q].push_back(std::sqrt(sum2 / (6.0 * double(f.size() - 2))) /
-                                std::abs(f[m]));
+          noise[h][q].push_back(std::sqrt(sum2 / (6.0 * double(f.size() - 2))) / std::abs(f[m]));
           for (std::size_t j = 1; j + 1 < f.size(); ++j) {
             if ((f[j] - f[j - 1]) * (f[j + 1] - f[j]) < 0.0) ++turns[h][q];
           }
@@ -396,7 +395,8 @@ int main(int argc, char** argv) {
     std::cout << "\nnoise amplitude (rms second difference / sqrt(6) / |f|), median over "
               << lines.size() << " lines [largest]; " << failed << " runs not ok\n";
     std::cout << "step/width";
-    for (int q = 0; q < kQf; ++q) std::cout << "  " << std::setw(15) << sim::quality_function_name(q);
+    for (int q = 0; q < kQf; ++q)
+      std::cout << "  " << std::setw(15) << sim::quality_function_name(q);
     std::cout << "\n";
     for (std::size_t h = 0; h < o.steps.size(); ++h) {
       std::cout << std::setw(10) << sci(o.steps[h], 0);
