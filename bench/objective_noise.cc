@@ -23,6 +23,8 @@
 //   build/bin/objective_noise                          # seed route, two-axle car
 //   build/bin/objective_noise --vehicle vehicles/bogie-passenger-car.json --bases initial
 //   build/bin/objective_noise --rtol 1e-7 --atol 1e-9   # the same lines at other settings
+//   build/bin/objective_noise --simulation '{"max_order": 2}'
+//   build/bin/objective_noise --convergence yes        # also tolerances / 10, / 100, grid / 5
 //
 // A timed command, not a Google Benchmark: one run takes seconds to minutes (every candidate
 // is one simulation). CPU time is that of the simulations' threads.
@@ -67,8 +69,10 @@ struct Options {
   int points = 3;      // m: candidates on each side of the base point
   int directions = 3;  // the axes first, then (1, 1, ...) / sqrt(n), then (1, -1, ...)
   int threads = 1;
+  bool convergence = false;       // also the QFs' convergence in tolerance and sampling
   double noise_steps_max = 1e-4;  // pairs at steps up to this are attributed
   std::optional<double> rtol, atol, sample_step_m, output_step_m;
+  nlohmann::json simulation = nlohmann::json::object();  // merged into the case's "simulation"
   std::string csv;
 };
 
@@ -77,6 +81,7 @@ struct Options {
             << "options: --case PATH --vehicle PATH --bases initial,fig6,A:B,... "
                "--steps 1e-7,1e-6,... --points M --directions K --threads N "
                "--attribute-up-to H --rtol R --atol A --sample-step-m S --output-step-m S "
+               "--simulation JSON (keys of a case's \"simulation\") --convergence yes|no "
                "--csv PATH\n";
   std::exit(2);
 }
@@ -136,6 +141,16 @@ Options parse(int argc, char** argv) {
       o.sample_step_m = number(v, a);
     } else if (a == "--output-step-m") {
       o.output_step_m = number(v, a);
+    } else if (a == "--simulation") {
+      try {
+        o.simulation = nlohmann::json::parse(v);
+      } catch (const std::exception&) {
+        usage("--simulation needs a JSON object, got '" + v + "'");
+      }
+      if (!o.simulation.is_object()) usage("--simulation needs a JSON object");
+    } else if (a == "--convergence") {
+      if (v != "yes" && v != "no") usage("--convergence takes yes or no");
+      o.convergence = v == "yes";
     } else if (a == "--csv") {
       o.csv = v;
     } else {
@@ -237,6 +252,10 @@ int main(int argc, char** argv) {
     const std::string folder = std::filesystem::path(o.case_path).parent_path().string();
     if (!o.vehicle.empty()) root["vehicle"] = o.vehicle;
     root.erase("optimisation");
+    if (!o.simulation.empty()) {
+      if (!root.contains("simulation")) root["simulation"] = nlohmann::json::object();
+      root["simulation"].update(o.simulation);
+    }
     cases::Case c = cases::parse_case(cases::self_contained_case(root, folder),
                                       std::filesystem::path(o.case_path).stem().string());
     if (o.rtol) c.simulation.solver.relative_tolerance = *o.rtol;
@@ -501,6 +520,78 @@ int main(int argc, char** argv) {
               << " contact load changes, " << c0.trims << " trimmed pieces\n"
               << "CPU per simulation: median " << median(cpu) << " s; steps median "
               << median(steps) << "\n";
+    if (o.convergence) {
+      // Convergence: the base points and, on each line, the candidate j = m at the step
+      // closest to 1e-3, simulated again with both tolerances 10 and 100 times tighter and
+      // with a sample grid 5 times finer. Relative changes |QF' - QF| / |QF|.
+      std::vector<std::size_t> points;
+      for (const auto& [name, k] : centre_of) points.push_back(k);
+      std::size_t h3 = 0;
+      for (std::size_t h = 0; h < o.steps.size(); ++h) {
+        if (std::abs(std::log10(o.steps[h]) + 3.0) < std::abs(std::log10(o.steps[h3]) + 3.0))
+          h3 = h;
+      }
+      for (const Line& line : lines) points.push_back(line.at[h3].back());
+      struct Variant {
+        std::string name;
+        cases::Case c;
+      };
+      std::vector<Variant> variants = {
+          {"tolerances / 10", c}, {"tolerances / 100", c}, {"sample grid / 5", c}};
+      for (int v = 0; v < 2; ++v) {
+        const double f = v == 0 ? 0.1 : 0.01;
+        variants[v].c.simulation.solver.relative_tolerance *= f;
+        variants[v].c.simulation.solver.absolute_tolerance *= f;
+      }
+      variants[2].c.simulation.sample_step_m /= 5.0;
+      std::vector<std::vector<Run>> again(variants.size());
+      std::vector<std::pair<std::size_t, std::size_t>> jobs;
+      for (std::size_t v = 0; v < variants.size(); ++v) {
+        again[v].resize(points.size());
+        for (std::size_t p = 0; p < points.size(); ++p) {
+          again[v][p].free = runs[points[p]].free;
+          again[v][p].full = runs[points[p]].full;
+          jobs.push_back({v, p});
+        }
+      }
+      std::atomic<std::size_t> job{0};
+      const auto redo = [&] {
+        for (std::size_t k; (k = job++) < jobs.size();) {
+          simulate(variants[jobs[k].first].c, tr, again[jobs[k].first][jobs[k].second]);
+        }
+      };
+      std::vector<std::thread> threads;
+      for (int t = 1; t < o.threads; ++t) threads.emplace_back(redo);
+      redo();
+      for (std::thread& t : threads) t.join();
+      std::cout << "\nconvergence at " << points.size()
+                << " points (the base points and each line's candidate j = " << m << " at step "
+                << sci(o.steps[h3], 0)
+                << "): median [largest] |QF' - QF| / |QF| against the case's settings\n"
+                << std::setw(18) << "settings";
+      for (int q = 0; q < kQf; ++q) std::cout << std::setw(17) << sim::quality_function_name(q);
+      std::cout << std::setw(12) << "CPU ratio\n";
+      for (std::size_t v = 0; v < variants.size(); ++v) {
+        std::cout << std::setw(18) << variants[v].name;
+        std::vector<double> ratio;
+        for (std::size_t p = 0; p < points.size(); ++p) {
+          ratio.push_back(again[v][p].cpu_s / runs[points[p]].cpu_s);
+        }
+        for (int q = 0; q < kQf; ++q) {
+          std::vector<double> change;
+          for (std::size_t p = 0; p < points.size(); ++p) {
+            const Run& a = runs[points[p]];
+            const Run& b = again[v][p];
+            if (a.status != sim::RunStatus::kOk || b.status != sim::RunStatus::kOk) continue;
+            change.push_back(std::abs(b.qf[q] - a.qf[q]) / std::abs(a.qf[q]));
+          }
+          const double largest =
+              change.empty() ? std::nan("") : *std::max_element(change.begin(), change.end());
+          std::cout << std::setw(17) << (sci(median(change)) + " [" + sci(largest, 0) + "]");
+        }
+        std::cout << std::setw(11) << sci(median(ratio), 2) << "\n";
+      }
+    }
     return failed == static_cast<int>(runs.size()) ? 1 : 0;
   } catch (const InputError& e) {
     std::cerr << "objective_noise: " << e.what() << "\n";

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -47,6 +48,12 @@ struct Integrator::Impl {
   bool timed_out = false;
   double wall_s = 0.0;
   std::string last_solver_message;
+  std::size_t checked = 0;    // states in the error and convergence tests, the first ones
+  double weight_scale = 1.0;  // sqrt(n / checked), see error_weights
+  N_Vector dky = nullptr;
+  std::vector<double> taylor;  // the last step's polynomial (StepPolynomial)
+  std::optional<double> t_stop;
+  double last_step_end = 0.0;  // where the next step's polynomial begins, exactly
 
   explicit Impl(OdeSystem& s) : system(s) {}
 
@@ -55,6 +62,7 @@ struct Integrator::Impl {
     if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
     if (matrix != nullptr) SUNMatDestroy(matrix);
     if (y != nullptr) N_VDestroy(y);
+    if (dky != nullptr) N_VDestroy(dky);
     if (context != nullptr) SUNContext_Free(&context);
   }
 
@@ -69,6 +77,26 @@ struct Integrator::Impl {
     if (!all_finite(yv, self.n)) return 1;  // recoverable: CVODE shrinks the step
     if (!self.system.derivatives(t_s, yv, ydot)) return 1;
     if (!all_finite(ydot, self.n)) return 1;
+    return 0;
+  }
+
+  // CVODE's weights 1 / (rtol |y| + atol) for the checked states, and about 1e-30 (CVODE
+  // needs them positive) for the unchecked ones, which so add nothing to a weighted norm.
+  // A weighted rms norm divides by the number of all states, so the checked weights are
+  // multiplied by sqrt(n / checked): every norm CVODE forms (local error test, Newton's
+  // convergence test, the difference-quotient increments) is the one the checked states
+  // alone would give, and the quadratures change the steps only through rounding.
+  static int error_weights(N_Vector y_vec, N_Vector ewt_vec, void* user_data) {
+    auto& self = *static_cast<Impl*>(user_data);
+    const double* yv = N_VGetArrayPointer(y_vec);
+    double* ewt = N_VGetArrayPointer(ewt_vec);
+    for (std::size_t i = 0; i < self.checked; ++i) {
+      const double tolerance =
+          self.options.relative_tolerance * std::abs(yv[i]) + self.options.absolute_tolerance;
+      if (!(tolerance > 0.0)) return -1;
+      ewt[i] = self.weight_scale / tolerance;
+    }
+    for (std::size_t i = self.checked; i < self.n; ++i) ewt[i] = 1e-30;
     return 0;
   }
 
@@ -94,7 +122,7 @@ struct Integrator::Impl {
 };
 
 Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_s,
-                       const IntegratorOptions& options)
+                       const IntegratorOptions& options, std::size_t unchecked_states)
     : impl_(std::make_unique<Impl>(system)) {
   options.validate();
   Impl& d = *impl_;
@@ -108,6 +136,7 @@ Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_
     throw std::invalid_argument("Integrator: initial state or time is not finite");
   }
   d.t = t0_s;
+  d.last_step_end = t0_s;
   const auto length = static_cast<sunindextype>(d.n);
   d.check(SUNContext_Create(nullptr, &d.context), "SUNContext_Create");
   d.y = N_VNew_Serial(length, d.context);
@@ -120,8 +149,19 @@ Integrator::Integrator(OdeSystem& system, std::span<const double> y0, double t0_
   d.check(CVodeSetErrHandlerFn(d.cvode, &Impl::error_handler, &d), "CVodeSetErrHandlerFn");
   d.check(CVodeInit(d.cvode, &Impl::rhs, t0_s, d.y), "CVodeInit");
   d.check(CVodeSetUserData(d.cvode, &d), "CVodeSetUserData");
-  d.check(CVodeSStolerances(d.cvode, options.relative_tolerance, options.absolute_tolerance),
-          "CVodeSStolerances");
+  if (unchecked_states >= d.n) {
+    throw std::invalid_argument("Integrator: every state unchecked");
+  }
+  d.checked = d.n - unchecked_states;
+  if (unchecked_states == 0) {
+    d.check(CVodeSStolerances(d.cvode, options.relative_tolerance, options.absolute_tolerance),
+            "CVodeSStolerances");
+  } else {
+    d.weight_scale = std::sqrt(static_cast<double>(d.n) / static_cast<double>(d.checked));
+    d.check(CVodeWFtolerances(d.cvode, &Impl::error_weights), "CVodeWFtolerances");
+  }
+  d.dky = N_VClone(d.y);
+  if (d.dky == nullptr) throw std::runtime_error("SUNDIALS: N_VClone failed");
   d.matrix = SUNDenseMatrix(length, length, d.context);
   if (d.matrix == nullptr) throw std::runtime_error("SUNDIALS: SUNDenseMatrix failed");
   use_optimised_matrix_kernels(d.matrix);
@@ -188,11 +228,90 @@ AdvanceResult Integrator::advance_to(double t_out_s) {
                     ") at t = " + std::to_string(t_reached) + " s: " + d.last_solver_message);
   }
   d.t = t_reached;
+  CVodeGetCurrentTime(d.cvode, &d.last_step_end);
   if (!all_finite(N_VGetArrayPointer(d.y), d.n)) {
     return fail(RunStatus::kSolverFailed, "non-finite state at t = " + std::to_string(d.t));
   }
   d.wall_s += std::chrono::duration<double>(Clock::now() - started).count();
   return {};
+}
+
+AdvanceResult Integrator::advance_to(double t_out_s, const StepObserver& on_step) {
+  Impl& d = *impl_;
+  if (d.failed) return d.failure;
+  const auto started = Clock::now();
+  const auto remaining_wall =
+      std::chrono::duration<double>(d.options.wall_clock_limit_s - d.wall_s);
+  d.deadline = started + std::chrono::duration_cast<Clock::duration>(remaining_wall);
+  const auto fail = [&](RunStatus status, std::string message) {
+    d.failed = true;
+    d.failure = AdvanceResult{status, std::move(message)};
+    d.wall_s += std::chrono::duration<double>(Clock::now() - started).count();
+    return d.failure;
+  };
+  if (!(t_out_s > d.t)) {
+    return fail(RunStatus::kSolverFailed, "advance_to(" + std::to_string(t_out_s) +
+                                              ") is not after t = " + std::to_string(d.t));
+  }
+  // The integrator's own time: its last step may have ended beyond the last output time.
+  sunrealtype t_current = d.t;
+  CVodeGetCurrentTime(d.cvode, &t_current);
+  while (t_current < t_out_s) {
+    if (d.steps_taken() >= d.options.max_steps) {
+      return fail(RunStatus::kSolverFailed, "step limit of " + std::to_string(d.options.max_steps) +
+                                                " reached at t = " + std::to_string(t_current) +
+                                                " s");
+    }
+    sunrealtype t_reached = t_current;
+    // In one-step mode the requested time only bounds the first step's size (CVODE's initial
+    // step estimate): with the stop time there, the steps do not depend on when the caller
+    // asks for output, so the QFs do not depend on the sample grid.
+    const int flag = CVode(d.cvode, d.t_stop.value_or(t_out_s), d.y, &t_reached, CV_ONE_STEP);
+    if (d.timed_out) {
+      return fail(RunStatus::kTimeout, "wall-clock limit of " +
+                                           std::to_string(d.options.wall_clock_limit_s) +
+                                           " s reached at t = " + std::to_string(t_current) + " s");
+    }
+    if (flag < 0) {
+      return fail(RunStatus::kSolverFailed,
+                  "CVODE flag " + std::to_string(flag) + " (" + CVodeGetReturnFlagName(flag) +
+                      ") at t = " + std::to_string(t_reached) + " s: " + d.last_solver_message);
+    }
+    if (!all_finite(N_VGetArrayPointer(d.y), d.n)) {
+      return fail(RunStatus::kSolverFailed, "non-finite state at t = " + std::to_string(t_reached));
+    }
+    int order = 0;
+    CVodeGetLastOrder(d.cvode, &order);
+    d.taylor.resize(static_cast<std::size_t>(order + 1) * d.n);
+    double factorial = 1.0;
+    for (int k = 0; k <= order; ++k) {
+      if (k > 0) factorial *= k;
+      if (CVodeGetDky(d.cvode, t_reached, k, d.dky) != CV_SUCCESS) {
+        return fail(RunStatus::kSolverFailed,
+                    "CVodeGetDky failed at t = " + std::to_string(t_reached) + " s");
+      }
+      const double* v = N_VGetArrayPointer(d.dky);
+      for (std::size_t i = 0; i < d.n; ++i) d.taylor[k * d.n + i] = v[i] / factorial;
+    }
+    // The step began where the previous one ended (t_reached minus the step size is that up
+    // to rounding), so consecutive steps cover the time without gap or overlap.
+    on_step(StepPolynomial{d.last_step_end, t_reached, order, d.n, d.taylor});
+    d.last_step_end = t_reached;
+    t_current = t_reached;
+  }
+  // The state at t_out_s from the last step's polynomial, as CV_NORMAL interpolates it.
+  if (CVodeGetDky(d.cvode, t_out_s, 0, d.y) != CV_SUCCESS) {
+    return fail(RunStatus::kSolverFailed,
+                "CVodeGetDky failed at t = " + std::to_string(t_out_s) + " s");
+  }
+  d.t = t_out_s;
+  d.wall_s += std::chrono::duration<double>(Clock::now() - started).count();
+  return {};
+}
+
+void Integrator::set_stop_time(double t_stop_s) {
+  impl_->check(CVodeSetStopTime(impl_->cvode, t_stop_s), "CVodeSetStopTime");
+  impl_->t_stop = t_stop_s;
 }
 
 double Integrator::time() const { return impl_->t; }

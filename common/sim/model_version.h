@@ -20,6 +20,11 @@ namespace tcopt::sim {
 //   vehicle-sim-7  static equilibrium where the start is in a curve: dynamic relaxation first,
 //                  looser relaxation tolerances, chunks from 0.02 s (the same equilibria to
 //                  Newton's tolerance; runs starting on level straight track bit for bit)
-inline constexpr const char* kModelVersion = "vehicle-sim-7";
+//   vehicle-sim-8  QFs integrated over the integrator's steps instead of sampled: QF1, QF3
+//                  exactly over the steps' polynomials, QF7-QF9 as the total variation of the
+//                  lateral velocities, QF2, QF4-QF6 as quadrature states of the ODE; QF2
+//                  weighs a point's creepage by its load up to 500 N; steps no longer depend
+//                  on the sample grid (docs/model.md Sec. 10)
+inline constexpr const char* kModelVersion = "vehicle-sim-8";
 
 }  // namespace tcopt::sim

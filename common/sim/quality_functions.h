@@ -1,7 +1,9 @@
 #pragma once
 
 #include <array>
+#include <span>
 
+#include "common/sim/integrator.h"
 #include "common/vehicle/vehicle_track_model.h"
 
 namespace tcopt::sim {
@@ -21,35 +23,74 @@ inline constexpr int kQualityFunctionCount = 9;
 ///      b the car body)
 ///  QF8 |ÿ₁| + |ÿ₂|  (seed Eq. 14)
 ///  QF9 |ÿ_b|
-/// `y` is the state and `ydot` its derivative at the same instant.
+/// `y` is the state and `ydot` its derivative at the same instant. The definition; the
+/// simulation integrates them as QualityFunctionIntegrals says.
 std::array<double, kQualityFunctionCount> quality_integrands(const vehicle::StateLayout& layout,
                                                              const double* y, const double* ydot,
                                                              const vehicle::ModelOutputs& outputs);
 
-/// Trapezoidal accumulation of the integrands over the QF window in car-body arc length.
-class QualityFunctionAccumulator {
+/// The QFs whose integrands are contact results (QF2, QF4, QF5, QF6, in that order): the
+/// simulation integrates them as quadrature states of the ODE (contact_integrands()).
+inline constexpr std::array<int, 4> kContactQualityFunctions = {1, 3, 4, 5};
+
+/// The integrands of kContactQualityFunctions at one model evaluation, as quality_integrands
+/// defines them, except that a contact point's creepage in QF2 is weighted by
+/// contact_load_weight() of its normal force: the creepages of a point that starts to carry
+/// load are not small, so without the weight QF2's integrand would jump where a second point
+/// appears and the QF's value would depend on where in an integrator step that happened.
+std::array<double, 4> contact_integrands(const vehicle::ModelOutputs& outputs);
+
+/// The normal force over which a contact point's weight in QF2 rises from 0 to 1, N: small
+/// beside a wheel load (65.7 kN static on the two-axle car), so that QF2 counts every point
+/// that carries load as seed Eq. 12 does.
+inline constexpr double kContactLoadRamp_n = 500.0;
+
+/// w(N) = 3x² − 2x³ with x = min(N / kContactLoadRamp_n, 1): 0 without load, 1 from
+/// kContactLoadRamp_n on, continuously differentiable in N.
+double contact_load_weight(double normal_force_n);
+
+/// ∫ₐᵇ |p(τ)| dτ of the polynomial p(τ) = Σₖ c[k] τᵏ (degree at most 6), exact up to
+/// rounding: the interval is split at p's sign changes.
+double integral_of_abs(std::span<const double> c, double a, double b);
+/// ∫ₐᵇ |p′(τ)| dτ, the total variation of p on [a, b] (degree at most 6), exact up to
+/// rounding: the interval is split at p's extrema.
+double total_variation(std::span<const double> c, double a, double b);
+
+/// QF1-QF9 of a run, integrated step by step over the integrator's own interpolating
+/// polynomials, so that each QF is a smooth function of the coefficients to the integrator's
+/// tolerance (docs/model.md, "Noise of the objective"):
+///  - QF1 and QF3 integrate |y| and |ψ| of the steps' polynomials exactly (integral_of_abs);
+///  - QF7-QF9 integrate |ÿ| as the total variation of the lateral velocities' polynomials
+///    (total_variation): ∫|ÿ| dt over a step is the velocity's total variation. The model's
+///    acceleration at an interpolated state is not used: there the state's error of the
+///    tolerance's size, times the contact's stiffness over a wheelset's mass, gives
+///    accelerations of 0.1 m/s² that the solution does not have;
+///  - QF2, QF4-QF6 are quadrature states of the ODE (contact_integrands() as their
+///    derivatives, integrated by the same BDF steps), whose increments over each step are
+///    added (an increment below zero, which a BDF formula of order 2 or 3 can give where the
+///    integrand falls steeply, counts as zero, so the sum stays a lower bound).
+/// Every contribution is non-negative, so each value so far is a lower bound of the final one.
+class QualityFunctionIntegrals {
  public:
-  /// Window [begin_m, end_m], end_m > begin_m.
-  QualityFunctionAccumulator(double begin_m, double end_m);
-  /// Adds the sample at arc length `s_m`; samples must come in increasing s. The part of
-  /// each interval inside the window is integrated, the integrand linear in between.
-  void add(double s_m, const std::array<double, kQualityFunctionCount>& integrand);
-  /// L_C⁻¹∫…dl for each QF, L_C = end − begin.
+  /// The window [begin_s, end_s] in time (end > begin); `per_second` converts ∫…dt into the
+  /// QF, L_C⁻¹∫…dl = (v / L_C)∫…dt. The contact QFs' quadrature states are the four states
+  /// from `first_quadrature_state` on, each carried as `quadrature_scale` times the integral.
+  QualityFunctionIntegrals(const vehicle::StateLayout& layout, std::size_t first_quadrature_state,
+                           double begin_s, double end_s, double per_second,
+                           double quadrature_scale = 1.0);
+  /// Adds the part of the step inside the window. Steps must come in order.
+  void add_step(const StepPolynomial& step);
+  /// L_C⁻¹∫…dl for each QF over the steps so far.
   std::array<double, kQualityFunctionCount> values() const;
-  /// values()[q] of the samples so far: every integrand is non-negative, so it never
-  /// decreases as samples are added and is a lower bound of the final value, bit for bit the
-  /// same division as values().
+  /// values()[q]: never decreases as steps are added, a lower bound of the final value.
   double lower_bound(int q) const;
-  /// Length of the window covered by samples so far, m.
-  double covered_m() const { return covered_m_; }
 
  private:
-  double begin_m_, end_m_;
-  bool has_last_ = false;
-  double last_s_ = 0.0;
-  std::array<double, kQualityFunctionCount> last_{};
+  const vehicle::StateLayout& layout_;
+  std::size_t first_quadrature_;
+  double begin_s_, end_s_, per_second_, quadrature_scale_;
   std::array<double, kQualityFunctionCount> sum_{};
-  double covered_m_ = 0.0;
+  std::vector<double> scratch_;
 };
 
 }  // namespace tcopt::sim

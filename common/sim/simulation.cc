@@ -95,6 +95,33 @@ class DerailmentWatch {
   std::vector<long long> unloaded_steps_;
 };
 
+// The vehicle–track model with the contact QFs' integrands as quadrature states behind its
+// own (QualityFunctionIntegrals): the BDF integrates them with the model's steps, from the
+// same evaluations, and they feed nothing back. The integrator leaves them out of its error
+// and convergence tests, so they change neither the steps nor the iterations.
+// The quadrature states are carried at 2⁻²⁰⁰ of their value (exact in binary floating
+// point): the difference-quotient Jacobian puts their integrands' derivatives into the Newton
+// matrix's rows (a normal force's by the penetration is the contact stiffness, ~1e9 N/m), and
+// at full scale its partial pivoting could pick those rows for the model's columns. Scaled,
+// they never do, and the model's Newton steps are solved as without them.
+constexpr double kQuadratureScale = 0x1p-200;
+
+class ModelWithQuadratures final : public OdeSystem {
+ public:
+  explicit ModelWithQuadratures(const vehicle::VehicleTrackModel& model) : model_(model) {}
+  std::size_t size() const override { return model_.size() + kContactQualityFunctions.size(); }
+  bool derivatives(double t_s, const double* y, double* ydot) override {
+    if (!model_.evaluate(t_s, y, ydot, &outputs_)) return false;
+    const std::array<double, 4> f = contact_integrands(outputs_);
+    for (std::size_t j = 0; j < f.size(); ++j) ydot[model_.size() + j] = kQuadratureScale * f[j];
+    return true;
+  }
+
+ private:
+  const vehicle::VehicleTrackModel& model_;
+  vehicle::ModelOutputs outputs_;
+};
+
 }  // namespace
 
 long long next_sample(long long k, double step_in_grid_steps, long long per_output) {
@@ -192,8 +219,17 @@ RunResult run_simulation(const RunInputs& in,
       y0[layout.wheelset(i) + StateLayout::kWsZ] += placed.vertical_m;
     }
   }
-  Integrator integrator(model, y0, 0.0, set.solver);
-  QualityFunctionAccumulator qf(window_begin, window_end);
+  // The run's end is the integrator's stop time: no step, and so no polynomial a QF
+  // integrates, reaches beyond it.
+  const double t_end = (end - start) / in.speed_mps;
+  ModelWithQuadratures system(model);
+  y0.resize(system.size(), 0.0);
+  Integrator integrator(system, y0, 0.0, set.solver, kContactQualityFunctions.size());
+  integrator.set_stop_time(t_end);
+  QualityFunctionIntegrals qf(layout, layout.size(), (window_begin - start) / in.speed_mps,
+                              (window_end - start) / in.speed_mps,
+                              in.speed_mps / (window_end - window_begin), kQuadratureScale);
+  const StepObserver on_step = [&qf](const StepPolynomial& step) { qf.add_step(step); };
   DerailmentWatch watch(layout, set.derailment, set.sample_step_m);
   std::vector<double> ydot(layout.size(), 0.0);
   vehicle::ModelOutputs outputs;
@@ -202,20 +238,24 @@ RunResult run_simulation(const RunInputs& in,
   const long long per_output =
       std::max<long long>(1, std::llround(set.output_step_m / set.sample_step_m));
 
-  // The samples lie on a grid of sample_step_m, but where one internal step of the
-  // integrator spans several grid points the solution there is one interpolating polynomial:
-  // sampling it finer adds model evaluations, not information. So the next sample is as many
-  // grid steps ahead as the last internal step covered (at least one, never past the next
-  // history row, so every row is a sample). Where the dynamics are fast (flange contact) the
-  // steps are shorter than the grid and every grid point is a sample. The choice depends on
-  // the integration only, not on whether a history is written, so runs with and without one
-  // give the same QFs.
+  // The QFs are integrated step by step over the integrator's polynomials (on_step,
+  // QualityFunctionIntegrals); the samples serve the derailment checks, the run's extremes,
+  // the bound's check and the history, and the integrator's steps do not depend on them, so
+  // neither do the QFs. The samples lie on a grid of sample_step_m, but where one internal
+  // step of the integrator spans several grid points the solution there is one interpolating
+  // polynomial: sampling it finer adds model evaluations, not information. So the next sample
+  // is as many grid steps ahead as the last internal step covered (at least one, never past
+  // the next history row, so every row is a sample). Where the dynamics are fast (flange
+  // contact) the steps are shorter than the grid and every grid point is a sample. The choice
+  // depends on the integration only, not on whether a history is written, so runs with and
+  // without one give the same results.
   long long previous = 0;
   std::vector<bool> loaded(layout.wheelset_count() * 2 * contact::kMaxContactsPerWheel, false);
   for (long long k = 0;;) {
     const double s = std::min(start + k * set.sample_step_m, end);
     if (k > 0) {
-      const AdvanceResult step = integrator.advance_to((s - start) / in.speed_mps);
+      const AdvanceResult step =
+          integrator.advance_to(k == samples ? t_end : (s - start) / in.speed_mps, on_step);
       if (step.status != RunStatus::kOk) {
         result.statistics = integrator.statistics();
         return finish(step.status, step.message);
@@ -238,7 +278,6 @@ RunResult run_simulation(const RunInputs& in,
     }
     result.max_body_specific_force_mps2 = std::max(
         result.max_body_specific_force_mps2, std::abs(outputs.body_lateral_specific_force_mps2));
-    qf.add(s, quality_integrands(layout, y.data(), ydot.data(), outputs));
     for (std::size_t i = 0, bit = 0; i < layout.wheelset_count(); ++i) {
       for (const auto& w : outputs.wheels[i]) {
         for (const auto& p : w.points) {
@@ -249,7 +288,7 @@ RunResult run_simulation(const RunInputs& in,
     }
     ++result.samples;
     if (on_output && (k % per_output == 0 || k == samples)) {
-      on_output(RunSample{s, integrator.time(), y, ydot, &outputs, &layout});
+      on_output(RunSample{s, integrator.time(), y.first(layout.size()), ydot, &outputs, &layout});
     }
     const std::string derailed =
         watch.check(y.data(), outputs, std::max<long long>(1, k - previous));

@@ -57,8 +57,9 @@ struct RunSample {
 struct RunResult {
   RunStatus status = RunStatus::kOk;
   std::string message;  ///< why, when status is not ok
-  /// QF1..QF9 (seed Sec. 3.3) over the window; every one is settings.qf_penalty when the run
-  /// did not reach its end, except a bounded run's: the lower bounds where it stopped.
+  /// QF1..QF9 (seed Sec. 3.3) over the window, integrated over the integrator's steps
+  /// (QualityFunctionIntegrals); every one is settings.qf_penalty when the run did not reach
+  /// its end, except a bounded run's: the lower bounds where it stopped.
   std::array<double, kQualityFunctionCount> qf{};
   IntegratorStatistics statistics;
   double wall_time_s = 0.0;                   ///< whole run, set-up included
@@ -66,7 +67,7 @@ struct RunResult {
   double max_y_over_q = 0.0;                  ///< largest instantaneous wheel Y/Q
   double max_relative_lateral_m = 0.0;        ///< largest |wheelset lateral relative to its rails|
   double max_body_specific_force_mps2 = 0.0;  ///< largest |body lateral accelerometer reading|
-  long long samples = 0;  ///< samples evaluated for the QFs and derailment checks (run_simulation)
+  long long samples = 0;  ///< samples evaluated for the derailment checks (run_simulation)
   /// How often a contact point started or stopped carrying load between two consecutive
   /// samples, summed over every point of every wheel: a diagnostic of the objective's noise
   /// (bench/objective_noise.cc), not an outcome.

@@ -58,8 +58,9 @@ struct SimulationSettings {
   /// Distance between rows of the history, m. Must be a positive multiple of sample_step_m
   /// (within rounding).
   double output_step_m = 0.5;
-  /// Distance between evaluations of the QF integrands and the derailment checks, m
-  /// (trapezoidal rule in l). Must be in [1e-3, 1].
+  /// Distance between the samples of the derailment checks and the run's extremes, m. The
+  /// QFs do not depend on it: they are integrated over the integrator's own steps
+  /// (QualityFunctionIntegrals). Must be in [1e-3, 1].
   double sample_step_m = 0.05;
   /// Car-body arc length where the run starts and ends, m; end defaults to the route's
   /// length.

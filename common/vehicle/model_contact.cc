@@ -129,28 +129,26 @@ bool VehicleTrackModel::wheelset_contact(std::size_t i, double t_s, const double
   // A wheelset's contact forces depend only on time and its own and its track's coordinates:
   // the difference-quotient Jacobian moves one coordinate at a time, so most of its
   // evaluations find them unchanged (docs/model.md Sec. 9).
-  ContactKey key{};
-  if (!out) {
-    key = {t_s,
-           q(o + StateLayout::kWsY),
-           q(o + StateLayout::kWsZ),
-           q(o + StateLayout::kWsRoll),
-           q(o + StateLayout::kWsYaw),
-           qd(o + StateLayout::kWsY),
-           qd(o + StateLayout::kWsZ),
-           qd(o + StateLayout::kWsRoll),
-           qd(o + StateLayout::kWsYaw),
-           y[L.spin(i)],
-           q(t),
-           q(t + 1),
-           qd(t),
-           qd(t + 1)};
-    if (const ContactCacheEntry* hit = contact_cache_lookup(i, key)) {
-      on_ws.force_F = Vec3(hit->wrench[0], hit->wrench[1], hit->wrench[2]);
-      on_ws.moment_F = Vec3(hit->wrench[3], hit->wrench[4], hit->wrench[5]);
-      c.track_force_F[i] = Vec3(hit->wrench[6], hit->wrench[7], hit->wrench[8]);
-      return true;
-    }
+  const ContactKey key = {t_s,
+                          q(o + StateLayout::kWsY),
+                          q(o + StateLayout::kWsZ),
+                          q(o + StateLayout::kWsRoll),
+                          q(o + StateLayout::kWsYaw),
+                          qd(o + StateLayout::kWsY),
+                          qd(o + StateLayout::kWsZ),
+                          qd(o + StateLayout::kWsRoll),
+                          qd(o + StateLayout::kWsYaw),
+                          y[L.spin(i)],
+                          q(t),
+                          q(t + 1),
+                          qd(t),
+                          qd(t + 1)};
+  if (const ContactCacheEntry* hit = contact_cache_lookup(i, key)) {
+    on_ws.force_F = Vec3(hit->wrench[0], hit->wrench[1], hit->wrench[2]);
+    on_ws.moment_F = Vec3(hit->wrench[3], hit->wrench[4], hit->wrench[5]);
+    c.track_force_F[i] = Vec3(hit->wrench[6], hit->wrench[7], hit->wrench[8]);
+    if (out) out->wheels[i] = hit->wheels;
+    return true;
   }
   contact::WheelsetContacts wc;
   contact_.contacts(pose, &wc, 0.0);
@@ -167,36 +165,33 @@ bool VehicleTrackModel::wheelset_contact(std::size_t i, double t_s, const double
                                  vehicle_.wheel.friction_coefficient, vehicle_.wheel.poisson_ratio,
                                  &options_.fastsim};
   Vec3 on_track = Vec3::Zero();
+  std::array<WheelOutput, 2> wheels{};
   for (int side = 0; side < 2; ++side) {
     const double sigma = side == 0 ? 1.0 : -1.0;
     const contact::WheelContacts& wheel =
         wc.side(side == 0 ? contact::Side::kLeft : contact::Side::kRight);
     Vec3 wheel_force = Vec3::Zero();
-    WheelOutput* wheel_out = out ? &out->wheels[i][side] : nullptr;
-    if (wheel_out) *wheel_out = WheelOutput{};
+    WheelOutput& wheel_out = wheels[side];
     for (int k = 0; k < wheel.count; ++k) {
       const contact::ContactPoint& cp = wheel.points[k];
       if (!(cp.loaded_penetration_m > 0.0)) continue;
-      const PointForce p =
-          point_force(cp, sigma, at, material, wheel_out ? &wheel_out->points[k] : nullptr);
+      const PointForce p = point_force(cp, sigma, at, material, &wheel_out.points[k]);
       on_ws.force_F += p.force;
       on_ws.moment_F += p.moment;
       wheel_force += p.force;
     }
     on_track -= wheel_force;
-    if (wheel_out) {
-      wheel_out->lateral_force_y_n = -sigma * wheel_force.y();
-      wheel_out->vertical_force_q_n = wheel_force.z();
-    }
+    wheel_out.lateral_force_y_n = -sigma * wheel_force.y();
+    wheel_out.vertical_force_q_n = wheel_force.z();
   }
+  if (out) out->wheels[i] = wheels;
   c.track_force_F[i] = on_track;
-  if (!out) {
-    const Vec3& fc = on_ws.force_F;
-    const Vec3& mc = on_ws.moment_F;
-    contact_cache_store(
-        i, key,
-        {fc.x(), fc.y(), fc.z(), mc.x(), mc.y(), mc.z(), on_track.x(), on_track.y(), on_track.z()});
-  }
+  const Vec3& fc = on_ws.force_F;
+  const Vec3& mc = on_ws.moment_F;
+  contact_cache_store(
+      i, key,
+      {fc.x(), fc.y(), fc.z(), mc.x(), mc.y(), mc.z(), on_track.x(), on_track.y(), on_track.z()},
+      wheels);
   return true;
 }
 

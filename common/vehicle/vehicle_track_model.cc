@@ -92,10 +92,12 @@ const VehicleTrackModel::ContactCacheEntry* VehicleTrackModel::contact_cache_loo
 }
 
 void VehicleTrackModel::contact_cache_store(std::size_t wheelset, const ContactKey& key,
-                                            const std::array<double, 9>& wrench) const {
+                                            const std::array<double, 9>& wrench,
+                                            const std::array<WheelOutput, 2>& wheels) const {
   ContactCacheEntry& e = contact_cache_[wheelset][1];
   e.key = key;
   e.wrench = wrench;
+  e.wheels = wheels;
   e.valid = true;
 }
 

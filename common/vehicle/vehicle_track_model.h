@@ -143,16 +143,20 @@ class VehicleTrackModel final : public sim::OdeSystem {
 
   // Contact forces of one wheelset, remembered for the inputs they were computed from: time
   // and the wheelset's and its track's 13 coordinates, compared bit for bit, so a hit gives
-  // exactly what a fresh computation would.
+  // exactly what a fresh computation would. The wheels' outputs are remembered too, so an
+  // evaluation that asks for outputs (the simulation's QF quadratures ask at every one) is
+  // answered from the cache as well.
   using ContactKey = std::array<double, 14>;
   struct ContactCacheEntry {
     ContactKey key{};
     bool valid = false;
     std::array<double, 9> wrench{};  // force and moment on the wheelset, force on the track
+    std::array<WheelOutput, 2> wheels{};
   };
   const ContactCacheEntry* contact_cache_lookup(std::size_t wheelset, const ContactKey& key) const;
   void contact_cache_store(std::size_t wheelset, const ContactKey& key,
-                           const std::array<double, 9>& wrench) const;
+                           const std::array<double, 9>& wrench,
+                           const std::array<WheelOutput, 2>& wheels) const;
 
   // Element geometry in each end's own axes and its constants, from the topology.
   struct ElementTerms {

@@ -240,6 +240,119 @@ TEST(Integrator, RefusedEvaluationEndsWithSolverFailed) {
   EXPECT_EQ(integrator.advance_to(2.0).status, RunStatus::kSolverFailed);
 }
 
+// The damped oscillator with its energy's integral as a third, unchecked state:
+// q' = (v^2 + omega^2 x^2) / 2, which nothing depends on.
+class OscillatorWithQuadrature : public OdeSystem {
+ public:
+  std::size_t size() const override { return 3; }
+  bool derivatives(double t, const double* y, double* ydot) override {
+    oscillator_.derivatives(t, y, ydot);
+    const double w = DampedOscillator::kOmega;
+    ydot[2] = 0.5 * (y[1] * y[1] + w * w * y[0] * y[0]);
+    return true;
+  }
+
+ private:
+  DampedOscillator oscillator_;
+};
+
+TEST(Integrator, StepPolynomialsInterpolateEachStepAndJoinAtTheirEnds) {
+  DampedOscillator system;
+  const std::vector<double> y0 = {1.0, 0.0};
+  Integrator integrator(system, y0, 0.0, IntegratorOptions{});
+  integrator.set_stop_time(0.5);
+  std::vector<double> scratch;
+  double previous_end = 0.0, previous_x = 1.0;
+  int steps = 0;
+  const auto at = [](std::span<const double> c, double tau) {
+    double v = 0.0;
+    for (std::size_t k = c.size(); k-- > 0;) v = v * tau + c[k];
+    return v;
+  };
+  const StepObserver check = [&](const StepPolynomial& step) {
+    ++steps;
+    EXPECT_EQ(step.t_begin_s, previous_end) << steps;
+    EXPECT_GT(step.t_end_s, step.t_begin_s);
+    EXPECT_GE(step.order, 1);
+    EXPECT_LE(step.order, 5);
+    ASSERT_EQ(step.taylor.size(), static_cast<std::size_t>(step.order + 1) * 2);
+    // At its start the step's polynomial gives the previous step's end value.
+    const std::span<const double> x = step.state(0, scratch);
+    EXPECT_NEAR(at(x, step.t_begin_s - step.t_end_s), previous_x, 1e-12) << steps;
+    // Its position row's slope at the end is the velocity there, x' = v, to the tolerance.
+    const double slope = x[1], x_end = x[0];
+    const std::span<const double> v = step.state(1, scratch);
+    EXPECT_NEAR(slope, v[0], 1e-4 * DampedOscillator::kOmega) << steps;
+    previous_end = step.t_end_s;
+    previous_x = x_end;
+  };
+  for (int i = 1; i <= 10; ++i) {
+    ASSERT_EQ(integrator.advance_to(0.05 * i, check).status, RunStatus::kOk);
+  }
+  EXPECT_GT(steps, 10);
+  // The stop time ends the last step exactly, and the state at each output time is the
+  // polynomial's: the same as the exact solution to the tolerance.
+  EXPECT_EQ(previous_end, 0.5);
+  const double w = DampedOscillator::kOmega, z = DampedOscillator::kZeta;
+  const double wd = w * std::sqrt(1.0 - z * z);
+  const double exact =
+      std::exp(-z * w * 0.5) * (std::cos(wd * 0.5) + z * w / wd * std::sin(wd * 0.5));
+  EXPECT_NEAR(integrator.state()[0], exact, 1e-4);
+  EXPECT_EQ(integrator.statistics().steps, steps);
+}
+
+TEST(Integrator, OneStepAtATimeTakesTheStepsOfTheNormalMode) {
+  DampedOscillator a_system, b_system;
+  const std::vector<double> y0 = {1.0, 0.0};
+  Integrator a(a_system, y0, 0.0, IntegratorOptions{});
+  Integrator b(b_system, y0, 0.0, IntegratorOptions{});
+  const StepObserver ignore = [](const StepPolynomial&) {};
+  for (int i = 1; i <= 20; ++i) {
+    ASSERT_EQ(a.advance_to(0.05 * i).status, RunStatus::kOk);
+    ASSERT_EQ(b.advance_to(0.05 * i, ignore).status, RunStatus::kOk);
+    EXPECT_EQ(a.state()[0], b.state()[0]) << i;
+    EXPECT_EQ(a.state()[1], b.state()[1]) << i;
+  }
+  EXPECT_EQ(a.statistics().steps, b.statistics().steps);
+  EXPECT_EQ(a.statistics().rhs_evaluations, b.statistics().rhs_evaluations);
+}
+
+TEST(Integrator, AnUncheckedQuadratureIsIntegratedWithoutChangingTheSteps) {
+  // Energy E = (v^2 + omega^2 x^2) / 2 decays as dE/dt = -2 zeta omega v^2; its time
+  // integral, the quadrature, is compared with a fine trapezoidal sum of the exact solution.
+  OscillatorWithQuadrature system;
+  DampedOscillator alone;
+  IntegratorOptions options;
+  options.relative_tolerance = 1e-8;
+  options.absolute_tolerance = 1e-10;
+  const std::vector<double> y0 = {1.0, 0.0, 0.0}, y0_alone = {1.0, 0.0};
+  Integrator with(system, y0, 0.0, options, 1);
+  Integrator without(alone, y0_alone, 0.0, options);
+  ASSERT_EQ(with.advance_to(1.0).status, RunStatus::kOk);
+  ASSERT_EQ(without.advance_to(1.0).status, RunStatus::kOk);
+  // Only rounding differs: the checked states' weights are scaled so that every weighted
+  // norm is the one of the checked states alone.
+  EXPECT_NEAR(with.statistics().steps, without.statistics().steps,
+              0.05 * without.statistics().steps);
+  EXPECT_NEAR(with.state()[0], without.state()[0], 1e-7);
+  const double w = DampedOscillator::kOmega, z = DampedOscillator::kZeta;
+  const double wd = w * std::sqrt(1.0 - z * z);
+  double integral = 0.0;
+  const int n = 200000;
+  double previous = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    const double e = std::exp(-z * w * t);
+    const double x = e * (std::cos(wd * t) + z * w / wd * std::sin(wd * t));
+    const double v = -e * (w * w / wd) * std::sin(wd * t);
+    const double f = 0.5 * (v * v + w * w * x * x);
+    if (i > 0) integral += 0.5 * (previous + f) / n;
+    previous = f;
+  }
+  EXPECT_NEAR(with.state()[2], integral, 1e-6 * integral);
+  EXPECT_THROW(Integrator(alone, y0_alone, 0.0, options, 2), std::invalid_argument);
+}
+
 TEST(Integrator, StepLimitEndsWithSolverFailed) {
   DampedOscillator system;
   IntegratorOptions options;

@@ -1,7 +1,9 @@
-// Seed Sec. 3.3's quality functions on synthetic histories whose integrals are known in
-// closed form: the integrands' definitions, the trapezoidal rule and the QF window.
+// Seed Sec. 3.3's quality functions: the integrands' definitions, the exact integrals over
+// a step's polynomial (against closed forms and fine quadrature), the QF window cutting
+// through steps, and the contact-load weight of QF2.
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -15,53 +17,166 @@ namespace {
 const vehicle::StateLayout& st = test_support::two_axle_layout();
 using Integrand = std::array<double, kQualityFunctionCount>;
 
-Integrand all(double v) {
-  Integrand f;
-  f.fill(v);
-  return f;
-}
-
-TEST(QualityFunctions, ALinearIntegrandIsAveragedExactlyOverAWindowBetweenSamples) {
-  // f(s) = 3 + 0.5 s sampled every 0.7 m from 0 to 14 m; window [1.23, 9.91] m starts and
-  // ends between samples. The trapezoid is exact for a linear f: mean = f((b + e) / 2).
-  const double b = 1.23, e = 9.91;
-  QualityFunctionAccumulator acc(b, e);
-  for (int k = 0; k <= 20; ++k) {
-    const double s = 0.7 * k;
-    Integrand f = all(3.0 + 0.5 * s);
-    f[8] = -2.0 * s;  // any sign: the accumulator integrates what it is given
-    acc.add(s, f);
+// Σ a[k] t^k re-expanded about t0: the coefficients of (t - t0)^j.
+std::vector<double> about(const std::vector<double>& a, double t0) {
+  std::vector<double> c(a.size(), 0.0);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    double binomial = 1.0, power = 1.0;  // C(k, j) t0^(k-j), from j = k down
+    for (std::size_t j = k + 1; j-- > 0;) {
+      c[j] += a[k] * binomial * power;
+      binomial = binomial * static_cast<double>(j) / static_cast<double>(k - j + 1);
+      power *= t0;
+    }
   }
-  const Integrand v = acc.values();
-  for (int q = 0; q < 8; ++q) EXPECT_NEAR(v[q], 3.0 + 0.5 * 0.5 * (b + e), 1e-13) << q;
-  EXPECT_NEAR(v[8], -2.0 * 0.5 * (b + e), 1e-13);
-  EXPECT_NEAR(acc.covered_m(), e - b, 1e-13);
+  return c;
 }
 
-TEST(QualityFunctions, AQuadraticIntegrandCarriesTheTrapezoidsKnownError) {
-  // ∫₀ᴸ s² ds / L = L²/3; the composite trapezoid with step h adds h²/6 exactly.
-  const double length = 10.0, h = 0.25;
-  QualityFunctionAccumulator acc(0.0, length);
-  for (int k = 0; k <= 40; ++k) acc.add(h * k, all((h * k) * (h * k)));
-  EXPECT_NEAR(acc.values()[0], length * length / 3.0 + h * h / 6.0, 1e-12);
+double value(const std::vector<double>& a, double t) {
+  double v = 0.0;
+  for (std::size_t k = a.size(); k-- > 0;) v = v * t + a[k];
+  return v;
 }
 
-TEST(QualityFunctions, SamplesOutsideTheWindowDoNotCountAndLcIsTheWindow) {
-  // f = 1 only inside [4, 6] of a window [0, 10] covered by samples: mean 2/10 when the
-  // samples jump exactly at the edges.
-  QualityFunctionAccumulator acc(0.0, 10.0);
-  const std::vector<std::pair<double, double>> samples = {{-5.0, 7.0}, {0.0, 0.0}, {4.0, 0.0},
-                                                          {4.0, 1.0},  {6.0, 1.0}, {6.0, 0.0},
-                                                          {10.0, 0.0}, {12.0, 9.0}};
-  for (const auto& [s, f] : samples) acc.add(s, all(f));
-  EXPECT_NEAR(acc.values()[6], 0.2, 1e-15);
-  EXPECT_NEAR(acc.covered_m(), 10.0, 1e-15);
-  // A run that stops early covers less of the window, and its mean is still over L_C.
-  QualityFunctionAccumulator part(0.0, 10.0);
-  part.add(0.0, all(1.0));
-  part.add(5.0, all(1.0));
-  EXPECT_NEAR(part.values()[0], 0.5, 1e-15);
-  EXPECT_NEAR(part.covered_m(), 5.0, 1e-15);
+// Independent reference: the midpoint rule on 2e6 panels.
+template <class F>
+double midpoint(F f, double a, double b) {
+  const int n = 2'000'000;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += f(a + (i + 0.5) * (b - a) / n);
+  return sum * (b - a) / n;
+}
+
+TEST(QualityFunctions, TheIntegralOfAbsIsExactAcrossSignChanges) {
+  // |τ² - 1| on [-2, 2]: three pieces of 4/3 each.
+  const std::vector<double> p = {-1.0, 0.0, 1.0};
+  EXPECT_NEAR(integral_of_abs(p, -2.0, 2.0), 4.0, 1e-14);
+  const std::vector<double> minus = {1.0, 0.0, -1.0};
+  EXPECT_NEAR(integral_of_abs(minus, -2.0, 2.0), 4.0, 1e-14);
+  EXPECT_NEAR(integral_of_abs(p, 0.0, 0.5), 0.5 - 0.125 / 3.0, 1e-15);
+  EXPECT_EQ(integral_of_abs(p, 1.0, 1.0), 0.0);
+  // A double root does not split the sign: τ² on [-1, 1].
+  const std::vector<double> square = {0.0, 0.0, 1.0};
+  EXPECT_NEAR(integral_of_abs(square, -1.0, 1.0), 2.0 / 3.0, 1e-15);
+  // Degree 6 with six sign changes in [-1.1, 1.2]: τ (τ + 0.9)(τ + 0.5)(τ - 0.1)(τ - 0.4)(τ
+  // - 1.05).
+  std::vector<double> q6 = {0.0, 1.0};             // τ
+  for (double r : {-0.9, -0.5, 0.1, 0.4, 1.05}) {  // q6 *= (τ - r)
+    std::vector<double> next(q6.size() + 1, 0.0);
+    for (std::size_t k = 0; k < q6.size(); ++k) {
+      next[k + 1] += q6[k];
+      next[k] -= r * q6[k];
+    }
+    q6 = next;
+  }
+  const double reference = midpoint([&](double t) { return std::abs(value(q6, t)); }, -1.1, 1.2);
+  EXPECT_NEAR(integral_of_abs(q6, -1.1, 1.2), reference, 1e-9 * reference);
+}
+
+TEST(QualityFunctions, TheTotalVariationIsTheSumOverTheMonotonePieces) {
+  const std::vector<double> p = {-1.0, 0.0, 1.0};  // τ² - 1: 3 → -1 → 3
+  EXPECT_NEAR(total_variation(p, -2.0, 2.0), 8.0, 1e-14);
+  const std::vector<double> cubic = {0.0, -3.0, 0.0, 1.0};  // τ³ - 3τ: -2, 2, -2, 2
+  EXPECT_NEAR(total_variation(cubic, -2.0, 2.0), 12.0, 1e-14);
+  EXPECT_NEAR(total_variation(cubic, 1.0, 2.0), 4.0, 1e-15);  // monotone: |p(b) - p(a)|
+  const std::vector<double> line = {3.0, -2.0};
+  EXPECT_NEAR(total_variation(line, -1.0, 4.0), 10.0, 1e-14);
+  // Degree 5 against ∫|p′| by the midpoint rule.
+  const std::vector<double> p5 = {0.3, -1.0, 0.2, 2.5, -0.4, -1.5};
+  const double reference = midpoint(
+      [&](double t) {
+        return std::abs(-1.0 + 0.4 * t + 7.5 * t * t - 1.6 * t * t * t - 7.5 * t * t * t * t);
+      },
+      -1.3, 1.1);
+  EXPECT_NEAR(total_variation(p5, -1.3, 1.1), reference, 1e-9 * reference);
+  const std::vector<double> too_high(8, 1.0);
+  EXPECT_THROW(total_variation(too_high, 0.0, 1.0), std::invalid_argument);
+}
+
+// Steps of one polynomial trajectory, as the integrator would report them: each step's
+// coefficients about its end.
+struct Trajectory {
+  std::size_t size;
+  std::vector<std::pair<std::size_t, std::vector<double>>> states;  // state, Σ a_k t^k
+  std::vector<double> taylor;
+
+  StepPolynomial step(double t0, double t1, int order) {
+    taylor.assign(static_cast<std::size_t>(order + 1) * size, 0.0);
+    for (const auto& [i, a] : states) {
+      const std::vector<double> c = about(a, t1);
+      for (int k = 0; k <= order && k < static_cast<int>(c.size()); ++k) {
+        taylor[static_cast<std::size_t>(k) * size + i] = c[static_cast<std::size_t>(k)];
+      }
+    }
+    return {t0, t1, order, size, taylor};
+  }
+};
+
+TEST(QualityFunctions, StepIntegralsGiveTheExactMeansOverAWindowInsideTheSteps) {
+  // On [0, 3] s in steps of 0.7 s (the last one shorter), window [0.5, 2.9] s: wheelset 1's
+  // lateral displacement t² - 1 (m), the car body's lateral velocity t³ - 3t (m/s), the QF6
+  // quadrature 2t (a constant integrand, N) and a QF2 quadrature -t that falls, whose
+  // increments count as zero.
+  const std::size_t quadratures = st.size();
+  Trajectory path{st.size() + 4, {}, {}};
+  path.states.push_back({st.wheelset(0) + vehicle::StateLayout::kWsY, {-1.0, 0.0, 1.0}});
+  path.states.push_back(
+      {st.velocity(st.car_body() + vehicle::StateLayout::kY), {0.0, -3.0, 0.0, 1.0}});
+  path.states.push_back({quadratures + 3, {0.0, 2.0}});
+  path.states.push_back({quadratures + 0, {0.0, -1.0}});
+  const double begin = 0.5, end = 2.9, length = end - begin;
+  QualityFunctionIntegrals qf(st, quadratures, begin, end, 1.0 / length);
+  double previous = 0.0;
+  for (double t = 0.0; t < 3.0; t += 0.7) {
+    qf.add_step(path.step(t, std::min(t + 0.7, 3.0), 3));
+    EXPECT_GE(qf.lower_bound(6), previous);
+    previous = qf.lower_bound(6);
+  }
+  const Integrand v = qf.values();
+  // ∫|t² - 1| over [0.5, 2.9] = (1 - 1/3) - (0.5 - 0.125/3) + (2.9³/3 - 2.9) - (1/3 - 1).
+  const double qf1 = (2.0 / 3.0 - (0.5 - 0.125 / 3.0)) + (2.9 * 2.9 * 2.9 / 3.0 - 2.9 + 2.0 / 3.0);
+  EXPECT_NEAR(v[0], qf1 / length, 1e-13);
+  // The body velocity falls from v(0.5) = -1.375 to v(1) = -2, then rises to v(2.9) = 15.689.
+  const double tv = (2.0 - 1.375) + (2.9 * 2.9 * 2.9 - 3.0 * 2.9 + 2.0);
+  EXPECT_NEAR(v[8], tv / length, 1e-13);
+  EXPECT_NEAR(v[6], tv / length, 1e-13);
+  EXPECT_EQ(v[7], 0.0);
+  EXPECT_NEAR(v[5], 2.0, 1e-13);
+  EXPECT_EQ(v[1], 0.0);
+  EXPECT_EQ(v[2], 0.0);
+}
+
+TEST(QualityFunctions, ASecondContactPointsCreepageCountsFromZeroAsItTakesUpLoad) {
+  EXPECT_EQ(contact_load_weight(0.0), 0.0);
+  EXPECT_EQ(contact_load_weight(-5.0), 0.0);
+  EXPECT_DOUBLE_EQ(contact_load_weight(0.5 * kContactLoadRamp_n), 0.5);
+  EXPECT_EQ(contact_load_weight(kContactLoadRamp_n), 1.0);
+  EXPECT_EQ(contact_load_weight(65.7e3), 1.0);
+  // Continuous slope at both ends of the ramp: 6x(1 - x) / ramp vanishes at x = 0 and 1.
+  const double h = 1e-6 * kContactLoadRamp_n;
+  EXPECT_NEAR(contact_load_weight(h) / h, 0.0, 1e-8);
+  EXPECT_NEAR((1.0 - contact_load_weight(kContactLoadRamp_n - h)) / h, 0.0, 1e-8);
+  vehicle::ModelOutputs out;
+  out.wheels.resize(2);
+  vehicle::ContactPointOutput& tread = out.wheels[0][0].points[0];
+  tread.active = true;
+  tread.normal_force_n = 6e4;
+  tread.creepage_x = 0.002;
+  tread.creepage_y = -0.001;
+  tread.creep_force_x_n = -8e3;
+  tread.creep_force_y_n = 4e3;
+  vehicle::ContactPointOutput& flange = out.wheels[0][0].points[1];
+  flange.active = true;
+  flange.normal_force_n = 0.25 * kContactLoadRamp_n;  // weight 3/16 - 2/64 = 5/32
+  flange.creepage_x = 0.01;
+  flange.creepage_y = 0.02;
+  const std::array<double, 4> f = contact_integrands(out);
+  const std::vector<double> y(st.size(), 0.0), ydot(st.size(), 0.0);
+  const Integrand g = quality_integrands(st, y.data(), ydot.data(), out);
+  EXPECT_DOUBLE_EQ(f[0], 5e-6 + 5.0 / 32.0 * 5e-4);
+  EXPECT_DOUBLE_EQ(g[1], 5e-6 + 5e-4);  // the seed's definition: every loaded point in full
+  EXPECT_EQ(f[1], g[3]);
+  EXPECT_EQ(f[2], g[4]);
+  EXPECT_EQ(f[3], g[5]);
 }
 
 TEST(QualityFunctions, IntegrandsFollowTheSeedsDefinitions) {
