@@ -81,6 +81,23 @@ TEST(SeedRoute, AHistoryChangesNoValueAndEveryRowIsASample) {
   EXPECT_GT(quiet.run.samples, 2 * 506);
 }
 
+TEST(SeedRoute, TheSampleGridChangesNoQualityFunction) {
+  // The QFs are integrated over the integrator's steps, which do not depend on the samples:
+  // a grid 5 times finer (and one row per sample) gives them bit for bit, with more samples.
+  const cases::Case coarse = cases::parse_case(windowed(""));
+  nlohmann::json j = windowed("");
+  j["simulation"]["sample_step_m"] = 0.01;
+  j["simulation"]["output_step_m"] = 0.01;
+  const cases::Case fine = cases::parse_case(j);
+  const Evaluation a = evaluate(coarse, {});
+  const Evaluation b = evaluate(fine, {});
+  ASSERT_EQ(a.run.status, RunStatus::kOk) << a.run.message;
+  ASSERT_EQ(b.run.status, RunStatus::kOk) << b.run.message;
+  for (std::size_t q = 0; q < a.run.qf.size(); ++q) EXPECT_EQ(a.run.qf[q], b.run.qf[q]) << q;
+  EXPECT_EQ(a.run.statistics.steps, b.run.statistics.steps);
+  EXPECT_GT(b.run.samples, 4 * a.run.samples);
+}
+
 TEST(SampleGrid, TheNextSampleIsAsFarAsTheStepReachesOnADivisorOfTheRowSpacing) {
   // Steps shorter than the grid, or not a number: the next grid point.
   EXPECT_EQ(next_sample(7, 0.3, 10), 8);
