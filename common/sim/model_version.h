@@ -23,7 +23,7 @@ namespace tcopt::sim {
 //   vehicle-sim-8  QFs integrated over the integrator's steps instead of sampled: QF1, QF3
 //                  exactly over the steps' polynomials, QF7-QF9 as the total variation of the
 //                  lateral velocities, QF2, QF4-QF6 as quadrature states of the ODE; QF2
-//                  weighs a point's creepage by its load up to 500 N; steps no longer depend
+//                  weighs a point's creepage by its load up to 100 N; steps no longer depend
 //                  on the sample grid (docs/model.md Sec. 10)
 inline constexpr const char* kModelVersion = "vehicle-sim-8";
 

@@ -40,10 +40,14 @@ inline constexpr std::array<int, 4> kContactQualityFunctions = {1, 3, 4, 5};
 /// appears and the QF's value would depend on where in an integrator step that happened.
 std::array<double, 4> contact_integrands(const vehicle::ModelOutputs& outputs);
 
-/// The normal force over which a contact point's weight in QF2 rises from 0 to 1, N: small
-/// beside a wheel load (65.7 kN static on the two-axle car), so that QF2 counts every point
-/// that carries load as seed Eq. 12 does.
-inline constexpr double kContactLoadRamp_n = 500.0;
+/// The normal force over which a contact point's weight in QF2 rises from 0 to 1, N: 0.15 %
+/// of a static wheel load (65.7 kN on the two-axle car), so that QF2 counts every point that
+/// carries load as seed Eq. 12 does, but a point takes its creepage up over the first 100 N.
+/// Measured (bench/objective_noise, seed route, 4 lines, docs/model.md Sec. 10): QF2's noise at
+/// steps of 1e-5 of the bound width is 4.1e-6 without the weight, 4.4e-7 with 50 N, 4.0e-7
+/// with 100 N, 2.8e-7 with 500 N; QF2 over the whole seed route moves by -0.014 % with 100 N,
+/// over 45-87.5 m (where the second tread points carry little load) by -1.9 %.
+inline constexpr double kContactLoadRamp_n = 100.0;
 
 /// w(N) = 3x² − 2x³ with x = min(N / kContactLoadRamp_n, 1): 0 without load, 1 from
 /// kContactLoadRamp_n on, continuously differentiable in N.

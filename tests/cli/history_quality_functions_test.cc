@@ -2,7 +2,11 @@
 // of the run is a row (output step = sample step), and the test integrates seed Sec. 3.3's
 // integrands over the QF window by its own trapezoidal rule, clipping at the window's ends,
 // then divides by the window's length L_C. It checks which columns, signs, points and window
-// each QF uses, independently of common/sim/quality_functions.
+// each QF uses, independently of common/sim/quality_functions. The simulation integrates the
+// QFs over its own steps (docs/model.md Sec. 10), so the rows' trapezoid agrees with it to its
+// own error on a 0.05 m grid: about 3e-5 for QF1-QF6 here, and 1e-3 for QF7-QF9, whose
+// integrands the rows give as the model's accelerations at interpolated states.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -58,7 +62,9 @@ std::vector<double> integrands(const History& h, std::size_t r) {
         if (!(n > 0.0)) continue;
         const double cx = h.at(r, q + "creepage_x"), cy = h.at(r, q + "creepage_y");
         const double fx = h.at(r, q + "creep_force_x_n"), fy = h.at(r, q + "creep_force_y_n");
-        f[1] += cx * cx + cy * cy;
+        // QF2 takes a point's creepage up over its first 100 N of load (3x² - 2x³).
+        const double x = std::min(n / 100.0, 1.0);
+        f[1] += x * x * (3.0 - 2.0 * x) * (cx * cx + cy * cy);
         f[3] += std::abs(fx * cx) + std::abs(fy * cy);
         f[4] += n * std::sqrt(cx * cx + cy * cy);
         f[5] += n;
@@ -108,7 +114,7 @@ TEST(HistoryQualityFunctions, EveryQfIsTheWindowMeanOfItsIntegrandOverTheHistory
     const double reported = summary["qf"][name].get<double>();
     const double derived = integral[q] / (end - begin);
     EXPECT_GT(derived, 0.0) << name;
-    EXPECT_NEAR(reported, derived, 1e-9 * std::abs(derived)) << name;
+    EXPECT_NEAR(reported, derived, (q < 6 ? 2e-4 : 3e-3) * std::abs(derived)) << name;
   }
 }
 

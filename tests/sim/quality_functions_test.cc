@@ -153,8 +153,9 @@ TEST(QualityFunctions, ASecondContactPointsCreepageCountsFromZeroAsItTakesUpLoad
   EXPECT_EQ(contact_load_weight(65.7e3), 1.0);
   // Continuous slope at both ends of the ramp: 6x(1 - x) / ramp vanishes at x = 0 and 1.
   const double h = 1e-6 * kContactLoadRamp_n;
-  EXPECT_NEAR(contact_load_weight(h) / h, 0.0, 1e-8);
-  EXPECT_NEAR((1.0 - contact_load_weight(kContactLoadRamp_n - h)) / h, 0.0, 1e-8);
+  // The slope in units of 1 / ramp: 6x(1 - x) is 6e-6 at x = 1e-6 (the secant half of it).
+  EXPECT_LT(contact_load_weight(h) / h * kContactLoadRamp_n, 1e-5);
+  EXPECT_LT((1.0 - contact_load_weight(kContactLoadRamp_n - h)) / h * kContactLoadRamp_n, 1e-5);
   vehicle::ModelOutputs out;
   out.wheels.resize(2);
   vehicle::ContactPointOutput& tread = out.wheels[0][0].points[0];
