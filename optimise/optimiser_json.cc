@@ -49,6 +49,8 @@ OptimiserSettings parse_optimiser_settings(JsonReader& r, const std::string& pat
   s.bounded_evaluations = r.boolean_or("bounded_evaluations", s.bounded_evaluations);
   s.bound_margin = r.number_or("bound_margin", s.bound_margin);
   s.population_bound_margin = r.optional_number("population_bound_margin");
+  s.max_restarts = static_cast<int>(bounded_integer(r, "max_restarts", s.max_restarts, 0, 100));
+  s.restart_tolerance = r.number_or("restart_tolerance", s.restart_tolerance);
   if (r.has("penalty")) {
     JsonReader p = r.object("penalty");
     s.penalty.initial_weight = p.number_or("initial_weight", s.penalty.initial_weight);

@@ -131,6 +131,15 @@ void OptimiserSettings::validate(const std::string& prefix) const {
             std::to_string(parallel_points));
   }
   require_in_range(p + ".bound_margin", bound_margin, 0.0, 1000.0);
+  if (max_restarts < 0 || max_restarts > 100) {
+    throw InputError(p + ".max_restarts",
+                     "must be in [0, 100], got " + std::to_string(max_restarts));
+  }
+  require_in_range(p + ".restart_tolerance", restart_tolerance, 0.0, 1.0);
+  if (!(restart_tolerance < 1.0)) {
+    throw InputError(p + ".restart_tolerance",
+                     "must be in [0, 1), got " + std::to_string(restart_tolerance));
+  }
   if (population_bound_margin) {
     require_in_range(p + ".population_bound_margin", *population_bound_margin, 0.0, 1000.0);
   }

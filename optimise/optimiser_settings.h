@@ -114,6 +114,17 @@ struct OptimiserSettings {
   bool bounded_evaluations = true;
   /// In [0, 1000]: the relative margin above the line's best.
   double bound_margin = 0.5;
+  /// kParallelPowell's restarts (docs/optimiser.md, "Restarts"): when the conjugate directions
+  /// have converged, the search starts again from its best point with the axes and the first
+  /// step of the outer iteration, at most this many times in each outer iteration, and stops
+  /// restarting once a restart lowers the penalised objective by less than
+  /// restart_tolerance of its magnitude: a converged search whose line searches stopped on
+  /// the objective's noise or in the first basin they reached gets another look from afar.
+  /// In [0, 100]; 0: no restarts.
+  int max_restarts = 3;
+  /// In [0, 1): the relative gain below which a restart ends the restarts. Above the
+  /// objective's noise (1e-4 for QF7 on the seed route, docs/model.md Sec. 10).
+  double restart_tolerance = 1e-3;
   /// kAsyncDe, opt-in (docs/optimiser.md, "async_de"): when set, in [0, 1000], a trial is
   /// bounded at min(its slot's member, f_best + this * |f_best|) (f_best the population's best
   /// when it is drawn) and loses above it: slow, wild curves drawn against a failed or poor

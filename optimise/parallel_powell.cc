@@ -50,7 +50,8 @@ class Search {
   /// bounded and `censored` says which points lie above it.
   std::vector<double> values(std::vector<std::vector<double>> points,
                              std::optional<double> bound = std::nullopt,
-                             std::vector<bool>* censored = nullptr) {
+                             std::vector<bool>* censored = nullptr,
+                             std::vector<bool>* failed = nullptr) {
     const int allowed = std::min(budget_left_, scored_.remaining());
     if (allowed <= 0) throw BudgetSpent{};
     int fresh_points = 0;
@@ -73,7 +74,9 @@ class Search {
     }
     std::vector<double> out;
     if (censored) censored->clear();
+    if (failed) failed->clear();
     for (std::size_t k = 0; k < entries.size(); ++k) {
+      if (failed) failed->push_back(entries[k].failed);
       if (fresh[k]) {
         --budget_left_;
         ++result_.evaluations;
@@ -268,14 +271,36 @@ double max_abs(const std::vector<double>& v) {
 }
 
 /// Powell sweeps at one penalty weight from x; returns true when converged.
+/// The directions a sweep starts with and their first steps.
+struct DirectionSet {
+  std::vector<std::vector<double>> directions;
+  std::vector<double> steps;
+  /// A restart's first line search, before the sweeps: towards a model's minimum.
+  std::optional<std::pair<std::vector<double>, double>> first_search;
+};
+
+DirectionSet axes(std::size_t n, double first_step) {
+  DirectionSet set{std::vector<std::vector<double>>(n, std::vector<double>(n, 0.0)),
+                   std::vector<double>(n, first_step), std::nullopt};
+  for (std::size_t i = 0; i < n; ++i) set.directions[i][i] = 1.0;
+  return set;
+}
+
+/// Powell sweeps at one penalty weight from x, starting with `start`'s directions and
+/// steps (the axes and the first step unless a restart's model gives others).
 bool minimise(Search& search, const OptimisationProblem& problem, const OptimiserSettings& settings,
-              std::vector<double>& x, double first_step) {
+              std::vector<double>& x, DirectionSet start) {
   const std::size_t n = problem.dimension();
   const double tol = settings.x_tolerance;
-  std::vector<std::vector<double>> directions(n, std::vector<double>(n, 0.0));
-  for (std::size_t i = 0; i < n; ++i) directions[i][i] = 1.0;
-  std::vector<double> steps(n, first_step);
+  std::vector<std::vector<double>> directions = std::move(start.directions);
+  std::vector<double> steps = std::move(start.steps);
   double f = search.value(x);
+  if (start.first_search) {
+    const Sample s =
+        search.line_search(x, f, start.first_search->first, start.first_search->second);
+    x = s.x;
+    f = s.f;
+  }
   for (;;) {
     const int used_before = search.evaluations();
     const std::vector<double> x_start = x;
@@ -326,6 +351,95 @@ bool minimise(Search& search, const OptimisationProblem& problem, const Optimise
   }
 }
 
+/// A restart's directions from a quadratic model of the penalised objective at x, in
+/// variables scaled by the bound widths: central differences with step h (in one batch of
+/// 2n + n(n-1)/2 points, most of them new) give the gradient g and the Hessian H. The
+/// restart's directions are H's eigenvectors, flattest first, each with the step over which
+/// the model rises by a hundredth of |f| (at least 10 x tolerances, at most the first step),
+/// and, when H is positive definite, the model's minimum -H⁻¹g first. A narrow valley
+/// across the axes (the seed route's QF7 in A9 and A7) is thus searched along its floor,
+/// which steps along the axes, shrunk to the tolerance, cannot do. nullopt when the probes
+/// fail or are censored.
+std::optional<DirectionSet> model_directions(Search& search, const OptimisationProblem& problem,
+                                             const OptimiserSettings& settings,
+                                             const std::vector<double>& x, double f, double h,
+                                             double first_step) {
+  const std::size_t n = problem.dimension();
+  std::vector<double> width(n);
+  for (std::size_t i = 0; i < n; ++i) width[i] = problem.upper[i] - problem.lower[i];
+  const auto at = [&](const std::vector<std::pair<std::size_t, double>>& moves) {
+    std::vector<double> y = x;
+    for (const auto& [i, t] : moves) y[i] += t * width[i];
+    return y;
+  };
+  std::vector<std::vector<double>> points;
+  for (std::size_t i = 0; i < n; ++i) {
+    points.push_back(at({{i, h}}));
+    points.push_back(at({{i, -h}}));
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) points.push_back(at({{i, h}, {j, h}}));
+  // Not bounded: the model needs their values, and near the best point they are no rough
+  // curves whose simulations a bound would cut short (across a steep valley the values rise
+  // far above the best, which is what the model is to measure).
+  // In batches of parallel_points, as every batch of the search.
+  std::vector<double> v;
+  const std::size_t b = static_cast<std::size_t>(std::max(settings.parallel_points, 1));
+  for (std::size_t first = 0; first < points.size(); first += b) {
+    const std::vector<std::vector<double>> batch(
+        points.begin() + static_cast<std::ptrdiff_t>(first),
+        points.begin() + static_cast<std::ptrdiff_t>(std::min(first + b, points.size())));
+    std::vector<bool> failed;
+    const std::vector<double> values = search.values(batch, std::nullopt, nullptr, &failed);
+    if (values.size() != batch.size()) return std::nullopt;
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      if (failed[k] || !std::isfinite(values[k])) return std::nullopt;
+      v.push_back(values[k]);
+    }
+  }
+  Eigen::VectorXd g(n);
+  Eigen::MatrixXd hessian(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    g(i) = (v[2 * i] - v[2 * i + 1]) / (2.0 * h);
+    hessian(i, i) = (v[2 * i] - 2.0 * f + v[2 * i + 1]) / (h * h);
+  }
+  std::size_t k = 2 * n;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j, ++k) {
+      hessian(i, j) = hessian(j, i) = (v[k] - v[2 * i] - v[2 * j] + f) / (h * h);
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(hessian);
+  if (eigen.info() != Eigen::Success) return std::nullopt;
+  DirectionSet set;
+  const double tol = settings.x_tolerance;
+  const auto normalised = [](const Eigen::VectorXd& d) {
+    const double m = d.cwiseAbs().maxCoeff();
+    std::vector<double> out(static_cast<std::size_t>(d.size()));
+    for (Eigen::Index i = 0; i < d.size(); ++i) out[static_cast<std::size_t>(i)] = d(i) / m;
+    return std::make_pair(out, m);
+  };
+  if (eigen.eigenvalues().minCoeff() > 0.0) {
+    const Eigen::VectorXd newton = -eigen.eigenvectors() *
+                                   eigen.eigenvalues().cwiseInverse().asDiagonal() *
+                                   eigen.eigenvectors().transpose() * g;
+    if (newton.cwiseAbs().maxCoeff() > 0.0) {
+      const auto [d, length] = normalised(newton);
+      set.first_search = std::make_pair(d, std::clamp(length, 10.0 * tol, first_step));
+    }
+  }
+  // Eigen orders the eigenvalues ascending: the flattest direction first.
+  for (Eigen::Index c = 0; c < eigen.eigenvalues().size(); ++c) {
+    const double lambda = eigen.eigenvalues()(c);
+    const auto [d, length] = normalised(eigen.eigenvectors().col(c));
+    const double rise = 0.01 * std::abs(f);
+    const double step = lambda > 0.0 ? std::sqrt(2.0 * rise / lambda) / length : first_step;
+    set.directions.push_back(d);
+    set.steps.push_back(std::clamp(step, 10.0 * tol, first_step));
+  }
+  return set;
+}
+
 }  // namespace
 
 LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
@@ -346,8 +460,28 @@ LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
         std::max(settings.initial_step / std::pow(settings.penalty.growth_factor, k),
                  10.0 * settings.x_tolerance);
     bool spent = false;
+    int restarts = 0;
+    double last_gain = 0.0;
     try {
-      (void)minimise(search, problem, settings, x, first_step);
+      (void)minimise(search, problem, settings, x, axes(problem.dimension(), first_step));
+      // Restarts: converged directions and steps say only that the line searches found no
+      // way down near the point, which noise, a narrow valley across the axes or the first
+      // basin's edge can make them say. A restart starts from the best point along the
+      // directions of a quadratic model there (model_directions, with steps of 10 x
+      // tolerances, above the objective's noise), or the axes again with the first step when
+      // no model can be fitted; a restart that gains less than restart_tolerance ends them.
+      while (restarts < settings.max_restarts) {
+        const LogEntry before = search.best();
+        x = before.coefficients;
+        ++restarts;
+        std::optional<DirectionSet> model =
+            model_directions(search, problem, settings, x, before.penalised,
+                             10.0 * settings.x_tolerance, first_step);
+        (void)minimise(search, problem, settings, x,
+                       model ? std::move(*model) : axes(problem.dimension(), first_step));
+        last_gain = before.penalised - search.best().penalised;
+        if (!(last_gain > settings.restart_tolerance * std::abs(before.penalised))) break;
+      }
     } catch (const BudgetSpent&) {
       spent = true;
     }
@@ -359,7 +493,22 @@ LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
     const LogEntry best = search.best();
     x = best.coefficients;
     const bool feasible = !best.failed && best.max_violation <= tolerance;
-    if (outer_iteration_ends(result, k, spent, feasible, weight)) return result;
+    if (outer_iteration_ends(result, k, spent, feasible, weight)) {
+      if (restarts > 0) {
+        const double gain_percent =
+            100.0 * last_gain / std::max(std::abs(best.penalised + last_gain), 1e-300);
+        result.message += "; " + std::to_string(restarts) + " restart(s) of the directions";
+        if (!spent) {
+          result.message += ", the last gaining " + format_number(gain_percent) + " %";
+          if (last_gain > settings.restart_tolerance * std::abs(best.penalised + last_gain)) {
+            result.message += " (restart limit " + std::to_string(settings.max_restarts) +
+                              " reached while restarts still gained more than " +
+                              format_number(100.0 * settings.restart_tolerance) + " %)";
+          }
+        }
+      }
+      return result;
+    }
   }
   end_still_infeasible(result, settings);
   return result;

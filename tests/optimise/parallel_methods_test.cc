@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "common/util/input_error.h"
+#include "common/util/json_reader.h"
 #include "optimise/optimiser.h"
 #include "optimise/optimiser_json.h"
 #include "tests/optimise/optimiser_test_support.h"
@@ -104,6 +106,82 @@ TEST(ParallelPowell, TakesTheEvaluatorsParallelismAndIsReproducible) {
     else
       EXPECT_EQ(evaluator.points, first);
   }
+}
+
+// A valley of slope 1 along (1, 1) whose walls rise a million times faster across it:
+// (u - 1)^2 + 1e6 v^2, u = (x0 + x1) / sqrt 2, v = (x0 - x1) / sqrt 2, minimum 0 at
+// (1, 1) / sqrt 2. From the origin, on the valley's floor, a step along either axis climbs
+// the wall: the best one is 1.4e-6, far below the x tolerance, so the axes' line searches
+// stop at once (as on the seed route's QF7 in A9 and A7, docs/optimiser.md "Restarts").
+std::map<std::string, double> steep_valley(const std::vector<double>& x) {
+  const double u = (x[0] + x[1]) / std::sqrt(2.0), v = (x[0] - x[1]) / std::sqrt(2.0);
+  return {{"f", (u - 1.0) * (u - 1.0) + 1e6 * v * v}};
+}
+
+TEST(ParallelPowell, ARestartAlongAModelsDirectionsLeavesAStalledValley) {
+  const OptimisationProblem problem = box_problem({-2.0, -2.0}, {2.0, 2.0}, {0.0, 0.0});
+  const std::vector<double> minimum = {1.0 / std::sqrt(2.0), 1.0 / std::sqrt(2.0)};
+  OptimiserSettings without = parallel_powell(2, 400);
+  without.max_restarts = 0;
+  AnalyticBatchEvaluator a(steep_valley);
+  EvaluationLog log_a;
+  const OptimisationResult stalled = optimise(problem, without, a, log_a);
+  report("parallel_powell B=2 steep valley, no restarts", stalled, minimum);
+  EXPECT_EQ(stalled.termination, Termination::kConverged);
+  EXPECT_GT(stalled.best.penalised, 0.9);  // stayed near the origin
+  AnalyticBatchEvaluator b(steep_valley);
+  EvaluationLog log_b;
+  const OptimisationResult restarted = optimise(problem, parallel_powell(2, 400), b, log_b);
+  report("parallel_powell B=2 steep valley, restarts", restarted, minimum);
+  EXPECT_EQ(restarted.termination, Termination::kConverged);
+  EXPECT_LT(restarted.best.penalised, 1e-6);
+  EXPECT_LT(distance(restarted.best.coefficients, minimum), 1e-3);
+  EXPECT_NE(restarted.message.find("restart"), std::string::npos) << restarted.message;
+  // The model's probes go out as batches of the workers' size too.
+  for (std::size_t size : b.batch_sizes) EXPECT_LE(size, 2u);
+}
+
+TEST(ParallelPowell, RestartsEndWhenOneGainsLessThanTheTolerance) {
+  // A plain bowl: the first convergence is the minimum, so the first restart gains nothing
+  // and is the last.
+  AnalyticBatchEvaluator evaluator(shifted_quadratic);
+  EvaluationLog log;
+  const OptimisationProblem problem = box_problem({-4.0, -4.0}, {4.0, 4.0}, {0.0, 0.0});
+  const OptimisationResult r = optimise(problem, parallel_powell(2, 1000), evaluator, log);
+  EXPECT_EQ(r.termination, Termination::kConverged);
+  EXPECT_NE(r.message.find("1 restart(s)"), std::string::npos) << r.message;
+  EXPECT_LT(distance(r.best.coefficients, {2.0, -0.5}), 1e-3);
+}
+
+TEST(ParallelPowell, RestartSettingsOutOfRangeAreRefusedWithTheirField) {
+  OptimiserSettings s;
+  s.max_restarts = -1;
+  try {
+    s.validate();
+    FAIL() << "max_restarts -1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("optimiser.max_restarts"), std::string::npos);
+  }
+  s.max_restarts = 101;
+  EXPECT_THROW(s.validate(), InputError);
+  s.max_restarts = 3;
+  s.restart_tolerance = 1.0;
+  try {
+    s.validate();
+    FAIL() << "restart_tolerance 1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("optimiser.restart_tolerance"), std::string::npos);
+  }
+  s.restart_tolerance = -1e-3;
+  EXPECT_THROW(s.validate(), InputError);
+  const nlohmann::json good = {{"max_restarts", 0}, {"restart_tolerance", 0.01}};
+  JsonReader good_reader(good, "optimiser");
+  const OptimiserSettings parsed = parse_optimiser_settings(good_reader);
+  EXPECT_EQ(parsed.max_restarts, 0);
+  EXPECT_EQ(parsed.restart_tolerance, 0.01);
+  const nlohmann::json bad = {{"max_restarts", 1000}};
+  JsonReader bad_reader(bad, "optimiser");
+  EXPECT_THROW(parse_optimiser_settings(bad_reader), InputError);
 }
 
 OptimiserSettings async_de(int points, int population, int max_evaluations) {
