@@ -352,8 +352,9 @@ bool minimise(Search& search, const OptimisationProblem& problem, const Optimise
 }
 
 /// A restart's directions from a quadratic model of the penalised objective at x, in
-/// variables scaled by the bound widths: central differences with step h (in one batch of
-/// 2n + n(n-1)/2 points, most of them new) give the gradient g and the Hessian H. The
+/// variables scaled by the bound widths: central differences with step h (n(n + 1) points,
+/// x ± h e_i and x ± h (e_i + e_j), an even number, so batches of 2 are full) give the
+/// gradient g and the Hessian H. The
 /// restart's directions are H's eigenvectors, flattest first, each with the step over which
 /// the model rises by a hundredth of |f| (at least 10 x tolerances, at most the first step),
 /// and, when H is positive definite, the model's minimum -H⁻¹g first. A narrow valley
@@ -377,8 +378,12 @@ std::optional<DirectionSet> model_directions(Search& search, const OptimisationP
     points.push_back(at({{i, h}}));
     points.push_back(at({{i, -h}}));
   }
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) points.push_back(at({{i, h}, {j, h}}));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      points.push_back(at({{i, h}, {j, h}}));
+      points.push_back(at({{i, -h}, {j, -h}}));
+    }
+  }
   // Not bounded: the model needs their values, and near the best point they are no rough
   // curves whose simulations a bound would cut short (across a steep valley the values rise
   // far above the best, which is what the model is to measure).
@@ -403,10 +408,13 @@ std::optional<DirectionSet> model_directions(Search& search, const OptimisationP
     g(i) = (v[2 * i] - v[2 * i + 1]) / (2.0 * h);
     hessian(i, i) = (v[2 * i] - 2.0 * f + v[2 * i + 1]) / (h * h);
   }
+  // The symmetric cross difference (second order, like the others).
   std::size_t k = 2 * n;
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j, ++k) {
-      hessian(i, j) = hessian(j, i) = (v[k] - v[2 * i] - v[2 * j] + f) / (h * h);
+    for (std::size_t j = i + 1; j < n; ++j, k += 2) {
+      hessian(i, j) = hessian(j, i) =
+          (v[k] - v[2 * i] - v[2 * j] + 2.0 * f - v[2 * i + 1] - v[2 * j + 1] + v[k + 1]) /
+          (2.0 * h * h);
     }
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(hessian);
