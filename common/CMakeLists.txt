@@ -30,7 +30,12 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
 endif()
 # The same for the integrator's dense LU and vector and matrix kernels, bit for bit SUNDIALS'
 # own (sim/dense_lu.h, sim/sundials_kernels.h).
+# And for the track irregularities' generator, whose realisation for a seed must be the same
+# bits on every machine (util/deterministic_math.h, track/irregularities.h).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/fastsim_march.cc
                             ${CMAKE_CURRENT_SOURCE_DIR}/sim/dense_lu.cc
                             ${CMAKE_CURRENT_SOURCE_DIR}/sim/sundials_kernels.cc
+                            ${CMAKE_CURRENT_SOURCE_DIR}/util/deterministic_math.cc
+                            ${CMAKE_CURRENT_SOURCE_DIR}/track/irregularity_spectra.cc
+                            ${CMAKE_CURRENT_SOURCE_DIR}/track/irregularities.cc
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
