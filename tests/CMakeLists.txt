@@ -25,6 +25,7 @@ tcopt_test_folder(cli tcopt_common)
 tcopt_test_folder(optimise tcopt_run tcopt_optimise tcopt_common)
 tcopt_test_folder(report tcopt_report tcopt_common)
 tcopt_test_folder(dashboard tcopt_coordinator tcopt_client tcopt_common)
+tcopt_test_folder(irregularity tcopt_common)
 
 # The libFuzzer build of the decoder (clang, ASan, UBSan), a bounded run on the seed corpus.
 add_test(NAME fuzz_decode_libfuzzer

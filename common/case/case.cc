@@ -232,6 +232,12 @@ Case parse_case(const nlohmann::json& root, const std::string& default_name,
   r.finish();
   const track::Route check(c.route);  // semantic validation with the same field names
   check_run_extent(c, check.length());
+  if (c.track.irregularities) {
+    // Measured samples must lie on the route, and a realisation within 50 mm (built here, once
+    // per process, so that the evaluations find it made).
+    track::check_within_route(*c.track.irregularities, check.length(), "track.irregularities");
+    (void)track::shared_irregularities(*c.track.irregularities, check.length());
+  }
   if (c.synthetic && !c.synthetic->target.empty()) {
     for (const track::SectionSpec& s : c.route.sections) {
       if (s.kind != track::SectionKind::kTransition ||

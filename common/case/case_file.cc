@@ -2,13 +2,38 @@
 
 #include <filesystem>
 
+#include "common/track/irregularities.h"
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
 
 namespace tcopt::cases {
 
+namespace {
+
+// A measured irregularity file named in the track ("irregularities.measured.file", relative
+// to `base_directory`) becomes its samples, as the case file may give them inline.
+void inline_irregularity_file(nlohmann::json& track, const std::string& base_directory) {
+  if (!track.is_object()) return;
+  const auto irregularities = track.find("irregularities");
+  if (irregularities == track.end() || !irregularities->is_object()) return;
+  const auto measured = irregularities->find("measured");
+  if (measured == irregularities->end() || !measured->is_object()) return;
+  const auto file_it = measured->find("file");
+  if (file_it == measured->end() || !file_it->is_string()) return;
+  std::filesystem::path file(file_it->get<std::string>());
+  if (file.is_relative() && !base_directory.empty()) file = base_directory / file;
+  nlohmann::json samples =
+      track::read_irregularity_csv(file.string(), "track.irregularities.measured.file");
+  measured->erase("file");
+  for (auto& [key, value] : samples.items()) (*measured)[key] = std::move(value);
+}
+
+}  // namespace
+
 nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_directory) {
   if (!root.is_object()) return root;  // parse_case names the problem
+  // A track file's own references are relative to its folder.
+  std::string track_directory = base_directory;
   for (const char* field : {"vehicle", "track"}) {
     auto it = root.find(field);
     if (it == root.end() || !it->is_string()) continue;
@@ -20,6 +45,10 @@ nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_
       throw InputError(field,
                        std::string("names a parameter file that cannot be used: ") + e.what());
     }
+    if (std::string(field) == "track") track_directory = file.parent_path().string();
+  }
+  if (auto track = root.find("track"); track != root.end()) {
+    inline_irregularity_file(*track, track_directory);
   }
   // Each condition's own vehicle file travels as its content too.
   auto conditions = root.find("conditions");

@@ -7,7 +7,9 @@ namespace tcopt::cases {
 
 /// Reads a case file for evaluation elsewhere (a worker on another machine, the campaign
 /// store): "vehicle" and "track" given as file names (relative to the case file's folder) are
-/// replaced by the files' contents. The case then means the same on every worker whatever its
+/// replaced by the files' contents, and a measured irregularity file the track names
+/// ("track.irregularities.measured.file", relative to the track file's folder, or the case's
+/// for an inline track) by its samples. The case then means the same on every worker whatever its
 /// working directory, and its content hash changes when a parameter file does, so the store
 /// never answers a job with results of other parameters. Throws InputError naming the field
 /// when a referenced file cannot be read or is not JSON.

@@ -40,9 +40,14 @@ Evaluation evaluate(const cases::Case& c, std::span<const double> coefficients,
   const track::Route route(route_with_coefficients(c, coefficients));
   const vehicle::TrackRouteGeometry geometry(route);
   const auto contact = shared_contact_geometry(c.vehicle, c.track);
+  // The realisation depends on the route's length only, so every candidate of an
+  // optimisation runs on the same rails (common random numbers) and builds them once.
+  const std::shared_ptr<const track::Irregularities> irregularities =
+      c.track.irregularities ? track::shared_irregularities(*c.track.irregularities, route.length())
+                             : nullptr;
   Evaluation e;
   const RunInputs inputs{geometry, route.length(), c.speed,   c.vehicle, c.track,
-                         *contact, c.simulation,   c.gravity, bound};
+                         *contact, c.simulation,   c.gravity, bound,     irregularities.get()};
   e.run = run_simulation(inputs, on_output);
   const track::CriteriaMaxima m = track::criteria_maxima(route, c.speed, 0.05, c.gravity);
   e.criteria = {{"a_mps2", m.a.value},

@@ -36,10 +36,11 @@ class DerailmentWatch {
 
   /// Returns a message when the sample, standing for `grid_steps` steps of the sample grid,
   /// shows derailment; empty otherwise.
-  std::string check(const double* y, const vehicle::ModelOutputs& out, long long grid_steps) {
+  std::string check(const vehicle::ModelOutputs& out, long long grid_steps) {
     const double weight = static_cast<double>(grid_steps);
     for (std::size_t i = 0; i < layout_.wheelset_count(); ++i) {
-      const double rel = y[layout_.wheelset(i) + StateLayout::kWsY] - y[layout_.track(i)];
+      // Relative to the centre of its rails (their alignment included): the flange's reach.
+      const double rel = out.relative_lateral_m[i];
       // Counted 1-based in file order, as the track columns (track<k>_y_m) are.
       const std::string wheelset = "wheelset " + std::to_string(i + 1);
       if (std::abs(rel) > limits_.lateral_limit_m) {
@@ -160,6 +161,7 @@ RunResult run_simulation(const RunInputs& in,
   model_options.start_arc_length_m = start;
   model_options.fastsim = set.fastsim;
   model_options.gravity_mps2 = in.gravity_mps2;
+  model_options.irregularities = in.irregularities;
   vehicle::VehicleTrackModel model(in.vehicle, in.track, in.contact, in.route, model_options);
   const StateLayout& layout = model.layout();
 
@@ -229,8 +231,7 @@ RunResult run_simulation(const RunInputs& in,
     result.reached_m = s;
     for (std::size_t i = 0; i < layout.wheelset_count(); ++i) {
       result.max_relative_lateral_m =
-          std::max(result.max_relative_lateral_m,
-                   std::abs(y[layout.wheelset(i) + StateLayout::kWsY] - y[layout.track(i)]));
+          std::max(result.max_relative_lateral_m, std::abs(outputs.relative_lateral_m[i]));
       for (const auto& w : outputs.wheels[i]) {
         result.max_y_over_q = std::max(result.max_y_over_q, w.y_over_q());
       }
@@ -242,8 +243,7 @@ RunResult run_simulation(const RunInputs& in,
     if (on_output && (k % per_output == 0 || k == samples)) {
       on_output(RunSample{s, integrator.time(), y, ydot, &outputs, &layout});
     }
-    const std::string derailed =
-        watch.check(y.data(), outputs, std::max<long long>(1, k - previous));
+    const std::string derailed = watch.check(outputs, std::max<long long>(1, k - previous));
     if (!derailed.empty()) {
       result.statistics = integrator.statistics();
       return finish(RunStatus::kDerailed, derailed + " at s = " + std::to_string(s) + " m");

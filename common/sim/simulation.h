@@ -41,6 +41,8 @@ struct RunInputs {
   double gravity_mps2 = track::kStandardGravity;
   /// When set, the run ends with status bounded once the QF's lower bound exceeds it.
   std::optional<QfBound> stop_above;
+  /// The rails' irregularities on this route, or none (docs/model.md "Track irregularities").
+  const track::Irregularities* irregularities = nullptr;
 };
 
 /// One sample of a run, handed to the history writer every output step.

@@ -31,10 +31,12 @@ TrackParameters track_from_case(const nlohmann::json& json, const std::string& b
     return parse_track_parameters(nlohmann::json::parse(default_track_json()), "track");
   }
   if (json.is_string()) {
-    return parse_track_parameters(read_json_file(resolve(json.get<std::string>(), base_directory)),
-                                  "track");
+    // A measured irregularity file it names is relative to the track file's folder.
+    const std::string file = resolve(json.get<std::string>(), base_directory);
+    return parse_track_parameters(read_json_file(file), "track",
+                                  std::filesystem::path(file).parent_path().string());
   }
-  if (json.is_object()) return parse_track_parameters(json, "track");
+  if (json.is_object()) return parse_track_parameters(json, "track", base_directory);
   throw InputError("track", "must be a parameter object or a file name, got " + json.dump());
 }
 

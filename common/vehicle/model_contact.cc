@@ -1,6 +1,7 @@
 // The rails' forces on each wheelset: normal forces by Hertz theory, creep forces by FASTSIM
 // (docs/model.md Sec. 5).
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -27,7 +28,10 @@ struct WheelsetAtContact {
   Vec3 centre_m;      // wheelset centre from F's origin
   Vec3 centre_vel_F;  // absolute velocity of the centre
   Vec3 omega_F;       // absolute angular velocity, spin included
-  Vec3 track_disp;    // of its track mass
+  // Each rail's displacement (left, right): its track mass's plus the irregularity's. The
+  // rail's material velocity is the track mass's alone: a rail displaced by a geometric
+  // irregularity does not move (docs/model.md "Track irregularities").
+  std::array<Vec3, 2> rail_disp;
   Vec3 track_vel;
   double speed_for_creep_mps = 0.0;
 };
@@ -47,14 +51,15 @@ struct PointForce {
 };
 
 // Normal and creep forces of one loaded contact point; fills `po` when given.
-PointForce point_force(const contact::ContactPoint& cp, double sigma, const WheelsetAtContact& ws,
+PointForce point_force(const contact::ContactPoint& cp, int side, const WheelsetAtContact& ws,
                        const ContactMaterial& material, ContactPointOutput* po) {
+  const double sigma = side == 0 ? 1.0 : -1.0;
   const double gamma = cp.contact_angle_rad;
   // The patch centre lies midway through the overlap of the undeformed surfaces: wheel and
   // rail are both steel, so each surface gives way by half the approach (Hertz), and the
   // wheel rolls on the radius r − δ/2 (docs/model.md Sec. 5).
   const Vec3 patch_F =
-      Vec3(0.0, cp.track_y_m, cp.track_z_m + 0.5 * std::min(cp.gap_m, 0.0)) + ws.track_disp;
+      Vec3(0.0, cp.track_y_m, cp.track_z_m + 0.5 * std::min(cp.gap_m, 0.0)) + ws.rail_disp[side];
   const ContactFrame frame = contact_frame(ws.orientation, patch_F - ws.centre_m, gamma, sigma);
   const Vec3& n = frame.normal;
   const Vec3& t_x = frame.tangent_x;
@@ -121,10 +126,33 @@ bool VehicleTrackModel::wheelset_contact(std::size_t i, double t_s, const double
   pose.lateral_m = q(o + StateLayout::kWsY) - q(t);
   pose.vertical_m = q(o + StateLayout::kWsZ) - q(t + 1);
   pose.roll_rad = q(o + StateLayout::kWsRoll);
-  if (std::abs(pose.lateral_m) > kMaxRelativeLateral_m || std::abs(pose.roll_rad) > 0.05 ||
-      std::abs(pose.vertical_m) > 0.05) {
-    return false;
+  // On irregular track each wheel meets its own rail, displaced from its design position:
+  // the geometry is asked for each wheel's pose relative to that rail (docs/model.md "Track
+  // irregularities"). Without irregularities both are the wheelset's pose, as always.
+  std::array<contact::WheelsetPose, 2> wheel_pose{pose, pose};
+  std::array<Vec3, 2> rail_disp{track_disp, track_disp};
+  const track::Irregularities* irregular = options_.irregularities;
+  double relative_lateral_m = pose.lateral_m;
+  if (irregular) {
+    // The wheelset's frame's arc length, as body_motion() forms it.
+    const double s_m =
+        options_.start_arc_length_m + options_.speed_mps * t_s + vehicle_.bodies[b].x_m;
+    const track::RailOffsets r = irregular->rail_offsets(s_m);
+    wheel_pose[0].lateral_m -= r.left_lateral_m;
+    wheel_pose[0].vertical_m -= r.left_vertical_m;
+    wheel_pose[1].lateral_m -= r.right_lateral_m;
+    wheel_pose[1].vertical_m -= r.right_vertical_m;
+    rail_disp[0] += Vec3(0.0, r.left_lateral_m, r.left_vertical_m);
+    rail_disp[1] += Vec3(0.0, r.right_lateral_m, r.right_vertical_m);
+    relative_lateral_m = pose.lateral_m - 0.5 * (r.left_lateral_m + r.right_lateral_m);
   }
+  for (const contact::WheelsetPose& p : wheel_pose) {
+    if (std::abs(p.lateral_m) > kMaxRelativeLateral_m || std::abs(p.roll_rad) > 0.05 ||
+        std::abs(p.vertical_m) > 0.05) {
+      return false;
+    }
+  }
+  if (out) out->relative_lateral_m[i] = relative_lateral_m;
   ContactLoads::OnWheelset& on_ws = c.on_wheelset[i];
   // A wheelset's contact forces depend only on time and its own and its track's coordinates:
   // the difference-quotient Jacobian moves one coordinate at a time, so most of its
@@ -153,14 +181,19 @@ bool VehicleTrackModel::wheelset_contact(std::size_t i, double t_s, const double
     }
   }
   contact::WheelsetContacts wc;
-  contact_.contacts(pose, &wc, 0.0);
+  if (irregular) {
+    contact_.wheel_contacts(contact::Side::kLeft, wheel_pose[0], &wc.left, 0.0);
+    contact_.wheel_contacts(contact::Side::kRight, wheel_pose[1], &wc.right, 0.0);
+  } else {
+    contact_.contacts(pose, &wc, 0.0);
+  }
   const track::FrameMotion& f = m.frame[b];
   WheelsetAtContact at;
   at.orientation = wheelset_orientation(q(o + StateLayout::kWsYaw), q(o + StateLayout::kWsRoll));
   at.centre_m = ws.p;
   at.omega_F = f.angular_velocity + ws.omega_rel;
   at.centre_vel_F = f.velocity + f.angular_velocity.cross(ws.p) + ws.p_dot;
-  at.track_disp = track_disp;
+  at.rail_disp = rail_disp;
   at.track_vel = track_vel;
   at.speed_for_creep_mps = std::max(options_.speed_mps, model::kMinSpeed_mps);
   const ContactMaterial material{contact_modulus_pa_, shear_modulus_pa_,
@@ -178,7 +211,7 @@ bool VehicleTrackModel::wheelset_contact(std::size_t i, double t_s, const double
       const contact::ContactPoint& cp = wheel.points[k];
       if (!(cp.loaded_penetration_m > 0.0)) continue;
       const PointForce p =
-          point_force(cp, sigma, at, material, wheel_out ? &wheel_out->points[k] : nullptr);
+          point_force(cp, side, at, material, wheel_out ? &wheel_out->points[k] : nullptr);
       on_ws.force_F += p.force;
       on_ws.moment_F += p.moment;
       wheel_force += p.force;

@@ -38,7 +38,10 @@ void add(KeyBytes& key, const TrackDirection& d) {
 }
 
 void add(KeyBytes& key, const TrackParameters& t) {
-  const auto& [name, lateral, vertical, rail] = t;
+  // The irregularities enter through the rails' offsets under the wheelsets at t = 0
+  // (equilibrium_key()), all of them that the model at rest reads.
+  const auto& [name, lateral, vertical, rail, irregularities] = t;
+  (void)irregularities;
   key.add(name);
   add(key, lateral);
   add(key, vertical);
@@ -76,11 +79,23 @@ std::string VehicleTrackModel::equilibrium_key() const {
   add(key, contact_.rail());
   add(key, contact_.setup());
   // The options, except the start's arc length (it enters through the frames below).
-  const auto& [speed, start, fastsim, gravity] = options_;
+  const auto& [speed, start, fastsim, gravity, irregularities] = options_;
   (void)start;
   const auto& [strips, elements_per_strip] = fastsim;
   key.add(speed).add(gravity).add(strips).add(elements_per_strip);
   for (const Body& b : vehicle_.bodies) add(key, route_.at(options_.start_arc_length_m + b.x_m));
+  if (irregularities) {
+    key.add("irregular rails");
+    for (std::size_t i = 0; i < layout_.wheelset_count(); ++i) {
+      const Body& b = vehicle_.bodies[layout_.wheelset_body(i)];
+      const track::RailOffsets r =
+          irregularities->rail_offsets(options_.start_arc_length_m + b.x_m);
+      key.add(r.left_lateral_m)
+          .add(r.left_vertical_m)
+          .add(r.right_lateral_m)
+          .add(r.right_vertical_m);
+    }
+  }
   return key.str();
 }
 
@@ -112,6 +127,24 @@ std::vector<double> VehicleTrackModel::equilibrium_state() const {
     y[L.wheelset(i) + StateLayout::kWsZ] = z_track - approach;
     body_z[b] = z_track - approach;
   }
+  // On irregular rails each wheelset starts where its rails are: shifted by their mean
+  // displacement and rolled by their height difference, the bodies above by the mean of what
+  // they rest on (Newton's method then starts as close as on design rails).
+  std::vector<double> body_y(vehicle_.bodies.size(), 0.0);
+  if (options_.irregularities) {
+    const double rail_distance_m = 2.0 * contact_.rail_centre_offset_m();
+    for (std::size_t i = 0; i < L.wheelset_count(); ++i) {
+      const std::size_t b = L.wheelset_body(i);
+      const track::RailOffsets r = options_.irregularities->rail_offsets(
+          options_.start_arc_length_m + vehicle_.bodies[b].x_m);
+      body_y[b] = 0.5 * (r.left_lateral_m + r.right_lateral_m);
+      body_z[b] += 0.5 * (r.left_vertical_m + r.right_vertical_m);
+      y[L.wheelset(i) + StateLayout::kWsY] = body_y[b];
+      y[L.wheelset(i) + StateLayout::kWsZ] = body_z[b];
+      y[L.wheelset(i) + StateLayout::kWsRoll] =
+          (r.left_vertical_m - r.right_vertical_m) / rail_distance_m;
+    }
+  }
   const std::vector<std::size_t> order = top_down_order(vehicle_);
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     if (!vehicle_.bodies[*it].rigid()) continue;
@@ -127,6 +160,14 @@ std::vector<double> VehicleTrackModel::equilibrium_state() const {
     // The mean, or exactly the common value when all are equal (the two-axle car's guess).
     body_z[*it] = lowest == highest ? lowest : sum / count;
     y[L.body(*it) + StateLayout::kZ] = body_z[*it];
+    if (options_.irregularities) {
+      double lateral_sum = 0.0;
+      for (const Element& el : vehicle_.elements) {
+        if (el.upper == *it) lateral_sum += body_y[el.lower];
+      }
+      body_y[*it] = lateral_sum / count;
+      y[L.body(*it) + StateLayout::kY] = body_y[*it];
+    }
   }
 
   // The guess is made for level straight track; there Newton's method from it converges in

@@ -1,5 +1,7 @@
 #include "common/vehicle/track_parameters.h"
 
+#include <filesystem>
+
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
 
@@ -39,7 +41,8 @@ void TrackParameters::validate(const std::string& path) const {
   require_in_range(join(r, "gauge_m"), rail.gauge_m, 0.9, 1.7);
 }
 
-TrackParameters parse_track_parameters(const nlohmann::json& json, const std::string& path) {
+TrackParameters parse_track_parameters(const nlohmann::json& json, const std::string& path,
+                                       const std::string& base_directory) {
   JsonReader r(json, path);
   TrackParameters p;
   p.name = r.string("name");
@@ -56,13 +59,18 @@ TrackParameters parse_track_parameters(const nlohmann::json& json, const std::st
     }
     rail.finish();
   }
+  if (r.has("irregularities")) {
+    p.irregularities = track::parse_irregularities(r.value("irregularities"),
+                                                   join(path, "irregularities"), base_directory);
+  }
   r.finish();
   p.validate(path);
   return p;
 }
 
 TrackParameters load_track_parameters(const std::string& file) {
-  return parse_track_parameters(read_json_file(file), "track");
+  return parse_track_parameters(read_json_file(file), "track",
+                                std::filesystem::path(file).parent_path().string());
 }
 
 }  // namespace tcopt::vehicle

@@ -1,8 +1,11 @@
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "common/track/irregularities.h"
 
 namespace tcopt::vehicle {
 
@@ -21,18 +24,22 @@ struct RailParameters {
   double gauge_m = 0.0;          ///< measured 14 mm below the top of rail, > 0
 };
 
-/// The flexible track: per-wheelset discrete lateral and vertical models and the rails.
+/// The flexible track: per-wheelset discrete lateral and vertical models and the rails, and
+/// the rails' irregularities ("irregularities"; absent: the rails at their design position).
 struct TrackParameters {
   std::string name;
   TrackDirection lateral;
   TrackDirection vertical;
   RailParameters rail;
+  std::optional<track::IrregularitySpec> irregularities;
 
   void validate(const std::string& path = "track") const;
 };
 
+/// `base_directory` resolves a measured irregularity file named in it ("" = as given).
 TrackParameters parse_track_parameters(const nlohmann::json& json,
-                                       const std::string& path = "track");
+                                       const std::string& path = "track",
+                                       const std::string& base_directory = "");
 TrackParameters load_track_parameters(const std::string& file);
 
 }  // namespace tcopt::vehicle

@@ -129,7 +129,10 @@ bool VehicleTrackModel::evaluate(double t_s, const double* y, double* ydot,
     suspension_wrenches(motion, wrenches);
     // Wheel/rail contact (docs/model.md Sec. 5), in each wheelset's frame.
     ContactLoads contact;
-    if (out) out->wheels.resize(L.wheelset_count());
+    if (out) {
+      out->wheels.resize(L.wheelset_count());
+      out->relative_lateral_m.resize(L.wheelset_count());
+    }
     for (std::size_t i = 0; i < L.wheelset_count(); ++i) {
       if (!wheelset_contact(i, t_s, y, motion, contact, out)) return false;
     }

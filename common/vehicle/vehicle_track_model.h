@@ -9,6 +9,7 @@
 #include "common/contact/fastsim.h"
 #include "common/contact/wheel_rail_geometry.h"
 #include "common/sim/ode_system.h"
+#include "common/track/irregularities.h"
 #include "common/vehicle/route_geometry.h"
 #include "common/vehicle/state_layout.h"
 #include "common/vehicle/support_graph.h"
@@ -53,6 +54,9 @@ struct WheelOutput {
 struct ModelOutputs {
   /// [wheelset k, in wheelset order][side 0 left, 1 right]
   std::vector<std::array<WheelOutput, 2>> wheels;
+  /// [wheelset k]: its lateral displacement relative to the centre of its rails (m), the
+  /// irregularities' alignment included (the flange's reach, docs/model.md Sec. 6).
+  std::vector<double> relative_lateral_m;
   /// Lateral acceleration of an accelerometer on the car body at its centre of gravity,
   /// along the body's y axis (specific force: gravity and the quasi-static part included).
   double body_lateral_specific_force_mps2 = 0.0;
@@ -70,6 +74,9 @@ struct ModelOptions {
   /// Gravitational acceleration g, m/s², finite and > 0: the weight of every body, the
   /// suspension's static preload and the cant's lateral component all scale with it.
   double gravity_mps2 = track::kStandardGravity;
+  /// The rails' irregularities (docs/model.md "Track irregularities"), or none: the rails at
+  /// their design position. Must outlive the model.
+  const track::Irregularities* irregularities = nullptr;
 };
 
 /// The vehicle–track model of docs/model.md as a first-order ODE, assembled from the vehicle's
