@@ -185,11 +185,19 @@ void check_condition(const nlohmann::json& root, std::size_t index,
                      const std::string& base_directory) {
   const std::string prefix = "conditions[" + std::to_string(index) + "]";
   const bool own_vehicle = root.at("conditions").at(index).contains("vehicle");
+  const bool own_irregularities = root.at("conditions").at(index).contains("irregularities");
   try {
     (void)parse_case(condition_case(root, index, base_directory), "condition", "");
   } catch (const InputError& e) {
     const std::string& field = e.field();
     if (field.rfind(prefix, 0) == 0) throw;
+    const std::string track_irregularities = "track.irregularities";
+    if (own_irregularities && field.rfind(track_irregularities, 0) == 0) {
+      // The condition's own irregularities, which its case carries in the track.
+      const std::string what = std::string(e.what()).substr(field.size() + 2);
+      throw InputError(prefix + ".irregularities" + field.substr(track_irregularities.size()),
+                       what);
+    }
     const bool in_vehicle = field == "vehicle" || field.rfind("vehicle.", 0) == 0;
     if (in_vehicle && !own_vehicle) throw;  // the case's own vehicle, shared by the conditions
     const std::string what = std::string(e.what()).substr(field.size() + 2);

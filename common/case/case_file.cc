@@ -8,28 +8,6 @@
 
 namespace tcopt::cases {
 
-namespace {
-
-// A measured irregularity file named in the track ("irregularities.measured.file", relative
-// to `base_directory`) becomes its samples, as the case file may give them inline.
-void inline_irregularity_file(nlohmann::json& track, const std::string& base_directory) {
-  if (!track.is_object()) return;
-  const auto irregularities = track.find("irregularities");
-  if (irregularities == track.end() || !irregularities->is_object()) return;
-  const auto measured = irregularities->find("measured");
-  if (measured == irregularities->end() || !measured->is_object()) return;
-  const auto file_it = measured->find("file");
-  if (file_it == measured->end() || !file_it->is_string()) return;
-  std::filesystem::path file(file_it->get<std::string>());
-  if (file.is_relative() && !base_directory.empty()) file = base_directory / file;
-  nlohmann::json samples =
-      track::read_irregularity_csv(file.string(), "track.irregularities.measured.file");
-  measured->erase("file");
-  for (auto& [key, value] : samples.items()) (*measured)[key] = std::move(value);
-}
-
-}  // namespace
-
 nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_directory) {
   if (!root.is_object()) return root;  // parse_case names the problem
   // A track file's own references are relative to its folder.
@@ -47,8 +25,11 @@ nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_
     }
     if (std::string(field) == "track") track_directory = file.parent_path().string();
   }
-  if (auto track = root.find("track"); track != root.end()) {
-    inline_irregularity_file(*track, track_directory);
+  // A measured irregularity file named in the track, or in a condition, becomes its samples.
+  if (auto track = root.find("track"); track != root.end() && track->is_object()) {
+    if (auto irr = track->find("irregularities"); irr != track->end()) {
+      track::inline_measured_file(*irr, track_directory, "track.irregularities.measured.file");
+    }
   }
   // Each condition's own vehicle file travels as its content too.
   auto conditions = root.find("conditions");
@@ -56,6 +37,11 @@ nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_
     for (std::size_t i = 0; i < conditions->size(); ++i) {
       auto& c = (*conditions)[i];
       if (!c.is_object()) continue;
+      if (auto irr = c.find("irregularities"); irr != c.end()) {
+        track::inline_measured_file(
+            *irr, base_directory,
+            "conditions[" + std::to_string(i) + "].irregularities.measured.file");
+      }
       auto it = c.find("vehicle");
       if (it == c.end() || !it->is_string()) continue;
       std::filesystem::path file(it->get<std::string>());

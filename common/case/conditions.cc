@@ -4,6 +4,7 @@
 #include <set>
 
 #include "common/case/case_limits.h"
+#include "common/track/irregularities.h"
 #include "common/util/csv_writer.h"
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
@@ -45,6 +46,20 @@ nlohmann::json vehicle_content(const nlohmann::json& given, const std::string& f
   }
 }
 
+// The case's track as content: the shipped default, a file's content (relative to
+// `base_directory`), or the inline object.
+nlohmann::json track_content(const nlohmann::json& given, const std::string& base_directory) {
+  if (given.is_null()) return nlohmann::json::parse(vehicle::default_track_json());
+  if (!given.is_string()) return given;  // parse_case names what is wrong with it
+  std::filesystem::path file(given.get<std::string>());
+  if (file.is_relative() && !base_directory.empty()) file = base_directory / file;
+  try {
+    return read_json_file(file.string());
+  } catch (const InputError& e) {
+    throw InputError("track", std::string("names a track file that cannot be used: ") + e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<OperatingCondition> parse_conditions(const nlohmann::json& conditions) {
@@ -83,6 +98,16 @@ std::vector<OperatingCondition> parse_conditions(const nlohmann::json& condition
         !(*c.friction_coefficient > 0.0 && *c.friction_coefficient <= 1.0)) {
       throw InputError(r.field("friction_coefficient"),
                        "must be in (0, 1], got " + format_number(*c.friction_coefficient));
+    }
+    if (r.has("irregularities")) {
+      c.own_irregularities = true;
+      // Checked in full by parse_case on the condition's case (its track carries them).
+      const nlohmann::json& irr = r.value("irregularities");
+      if (!irr.is_object()) {
+        throw InputError(
+            r.field("irregularities"),
+            "must be an irregularities object (docs/case-format.md), got " + irr.dump());
+      }
     }
     if (r.has("vehicle")) {
       const nlohmann::json& v = r.value("vehicle");
@@ -127,6 +152,17 @@ nlohmann::json condition_case(const nlohmann::json& root, std::size_t index,
     vehicle["wheel"]["friction_coefficient"] = condition.at("friction_coefficient");
   }
   out["vehicle"] = std::move(vehicle);
+  if (condition.contains("irregularities")) {
+    // The case's track (or the shipped one) with the condition's irregularities, a measured
+    // file's samples in place: one realisation or measured line per condition.
+    nlohmann::json track =
+        track_content(root.contains("track") ? root.at("track") : nlohmann::json(), base_directory);
+    nlohmann::json irregularities = condition.at("irregularities");
+    track::inline_measured_file(irregularities, base_directory,
+                                path + ".irregularities.measured.file");
+    if (track.is_object()) track["irregularities"] = std::move(irregularities);
+    out["track"] = std::move(track);
+  }
   return out;
 }
 

@@ -21,6 +21,9 @@ struct OperatingCondition {
   double weight = 1.0;  ///< share in a weighted-sum objective, in (0, 1e6]
   /// Overrides the vehicle's wheel/rail friction coefficient (wet or dry rail), in (0, 1].
   std::optional<double> friction_coefficient;
+  /// The condition has its own track irregularities (its "irregularities", in place of the
+  /// track's): one realisation or one measured line per condition.
+  bool own_irregularities = false;
 };
 
 /// Reads and checks the "conditions" array (path "conditions"): strict keys, names unique,
@@ -31,7 +34,9 @@ std::vector<OperatingCondition> parse_conditions(const nlohmann::json& condition
 /// The single-condition case of condition `index` of `root` (a case with "conditions"): the
 /// case without "conditions" and "optimisation", with the condition's speed_mps, its vehicle
 /// (the condition's, else the case's, else the shipped default) as content, the friction
-/// override written into that vehicle's wheel data, and the name "<case>/<condition>".
+/// override written into that vehicle's wheel data, the condition's own "irregularities" (if
+/// any) in the case's track (as content, a measured file's samples in place), and the name
+/// "<case>-<condition>".
 /// `base_directory` resolves vehicle file names ("" = as given, e.g. for a case that is
 /// already self-contained). Throws InputError naming conditions[index].vehicle when a
 /// vehicle file cannot be read.

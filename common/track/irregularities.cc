@@ -352,6 +352,20 @@ nlohmann::json read_irregularity_csv(const std::string& file, const std::string&
   return parse_irregularity_csv(in, file, field);
 }
 
+void inline_measured_file(nlohmann::json& irregularities, const std::string& base_directory,
+                          const std::string& field) {
+  if (!irregularities.is_object()) return;
+  const auto measured = irregularities.find("measured");
+  if (measured == irregularities.end() || !measured->is_object()) return;
+  const auto file_it = measured->find("file");
+  if (file_it == measured->end() || !file_it->is_string()) return;
+  std::filesystem::path file(file_it->get<std::string>());
+  if (file.is_relative() && !base_directory.empty()) file = base_directory / file;
+  nlohmann::json samples = read_irregularity_csv(file.string(), field);
+  measured->erase("file");
+  for (auto& [key, value] : samples.items()) (*measured)[key] = std::move(value);
+}
+
 void check_within_route(const IrregularitySpec& spec, double route_length_m,
                         const std::string& path) {
   const auto* m = std::get_if<MeasuredIrregularitySpec>(&spec.source);

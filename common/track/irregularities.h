@@ -71,6 +71,12 @@ nlohmann::json read_irregularity_csv(const std::string& file, const std::string&
 nlohmann::json parse_irregularity_csv(std::istream& in, const std::string& source,
                                       const std::string& field);
 
+/// In an "irregularities" object of a case file: a measured "file" (relative to
+/// `base_directory`) replaced by its samples, read_irregularity_csv()'s form; anything else
+/// left as it is (the parser names what is wrong with it). Throws InputError naming `field`.
+void inline_measured_file(nlohmann::json& irregularities, const std::string& base_directory,
+                          const std::string& field);
+
 /// Throws InputError (`path`.measured.s_m) when measured samples lie beyond the route's end.
 void check_within_route(const IrregularitySpec& spec, double route_length_m,
                         const std::string& path);

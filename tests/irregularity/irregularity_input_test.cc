@@ -10,6 +10,7 @@
 
 #include "common/case/case.h"
 #include "common/case/case_file.h"
+#include "common/case/conditions.h"
 #include "common/util/input_error.h"
 #include "tests/irregularity/irregularity_fixtures.h"
 
@@ -181,6 +182,18 @@ TEST(IrregularityInput, ASelfContainedCaseCarriesTheMeasuredSamples) {
   EXPECT_EQ(a.s_m, b.s_m);
   EXPECT_EQ(a.values_m, b.values_m);
   EXPECT_EQ(a.values_m[0][50], 0.5e-3);  // mm in the file, m inside
+  // A condition's measured file is relative to the case file, and travels as its samples too.
+  c["conditions"] = {{{"name", "measured"},
+                      {"speed_mps", 20.0},
+                      {"irregularities", {{"measured", {{"file", "tracks/data/line.csv"}}}}}}};
+  std::ofstream(dir / "case.json") << c.dump(2);
+  const nlohmann::json with_condition =
+      cases::read_self_contained_case((dir / "case.json").string());
+  const nlohmann::json& cm =
+      with_condition.at("conditions").at(0).at("irregularities").at("measured");
+  EXPECT_FALSE(cm.contains("file"));
+  EXPECT_EQ(cm.at("alignment_mm").at(200), 2.0);
+  EXPECT_NO_THROW((void)cases::parse_case(with_condition));
   // A missing file names the field.
   track["irregularities"]["measured"]["file"] = "data/none.csv";
   std::ofstream(dir / "tracks" / "track.json") << track.dump(2);
@@ -213,6 +226,44 @@ TEST(IrregularityInput, MeasuredSamplesAreInterpolatedAndTapered) {
   EXPECT_NEAR(r.left_vertical_m, 0.5e-3, 1e-15);
   EXPECT_NEAR(r.right_vertical_m, -0.5e-3, 1e-15);
   EXPECT_EQ(r.left_lateral_m, r.right_lateral_m);
+}
+
+TEST(IrregularityInput, EachConditionCanRunOnItsOwnRealisation) {
+  nlohmann::json root = straight_case(200.0, 20.0, track_with(synthetic({{"seed", 9}})));
+  root["conditions"] = nlohmann::json::array();
+  for (int seed : {1, 2}) {
+    root["conditions"].push_back({{"name", "r" + std::to_string(seed)},
+                                  {"speed_mps", 20.0},
+                                  {"irregularities", synthetic({{"seed", seed}})}});
+  }
+  root["conditions"].push_back({{"name", "track"}, {"speed_mps", 20.0}});
+  const cases::Case c = cases::parse_case(root);
+  ASSERT_EQ(c.conditions.size(), 3u);
+  EXPECT_TRUE(c.conditions[0].own_irregularities);
+  EXPECT_FALSE(c.conditions[2].own_irregularities);
+  std::vector<std::uint64_t> seeds;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const cases::Case k = cases::parse_case(cases::condition_case(root, i));
+    seeds.push_back(std::get<SyntheticIrregularitySpec>(k.track.irregularities->source).seed);
+    // The rest of the track is the case's.
+    EXPECT_EQ(k.track.lateral.stiffness_npm, c.track.lateral.stiffness_npm);
+  }
+  EXPECT_EQ(seeds, (std::vector<std::uint64_t>{1, 2, 9}));
+  // A condition's error names the condition.
+  root["conditions"][1]["irregularities"]["synthetic"]["level"] = "medium";
+  try {
+    (void)cases::parse_case(root);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "conditions[1].irregularities.synthetic.level") << e.what();
+  }
+  root["conditions"][1]["irregularities"] = 3;
+  try {
+    (void)cases::parse_case(root);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "conditions[1].irregularities") << e.what();
+  }
 }
 
 std::string bits(double v) {
