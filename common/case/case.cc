@@ -181,11 +181,12 @@ void check_run_extent(const Case& c, double route_length_m) {
 
 /// Parses condition `index`'s own case, so that every condition of a case that parses
 /// simulates; its errors name the condition (conditions[i].speed_mps, conditions[i].vehicle.*).
-void check_condition(const nlohmann::json& root, std::size_t index,
+void check_condition(const nlohmann::json& root, std::size_t index, std::size_t entry,
                      const std::string& base_directory) {
-  const std::string prefix = "conditions[" + std::to_string(index) + "]";
-  const bool own_vehicle = root.at("conditions").at(index).contains("vehicle");
-  const bool own_irregularities = root.at("conditions").at(index).contains("irregularities");
+  // Errors name the condition's entry in the file (one entry may list several seeds).
+  const std::string prefix = "conditions[" + std::to_string(entry) + "]";
+  const bool own_vehicle = root.at("conditions").at(entry).contains("vehicle");
+  const bool own_irregularities = root.at("conditions").at(entry).contains("irregularities");
   try {
     (void)parse_case(condition_case(root, index, base_directory), "condition", "");
   } catch (const InputError& e) {
@@ -262,7 +263,9 @@ Case parse_case(const nlohmann::json& root, const std::string& default_name,
       break;
     }
   }
-  for (std::size_t i = 0; i < c.conditions.size(); ++i) check_condition(root, i, base_directory);
+  for (std::size_t i = 0; i < c.conditions.size(); ++i) {
+    check_condition(root, i, c.conditions[i].entry, base_directory);
+  }
   return c;
 }
 

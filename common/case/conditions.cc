@@ -60,7 +60,57 @@ nlohmann::json track_content(const nlohmann::json& given, const std::string& bas
   }
 }
 
+// An entry's "seeds": unique integers >= 0, one realisation each of its synthetic
+// irregularities, which then give no "seed" of their own.
+std::vector<std::uint64_t> read_seeds(JsonReader& r, const nlohmann::json& entry) {
+  const std::string field = r.field("seeds");
+  const std::vector<long long> given = r.integer_array("seeds");
+  if (given.empty()) throw InputError(field, "must list at least one seed");
+  std::set<long long> seen;
+  std::vector<std::uint64_t> seeds;
+  for (long long s : given) {
+    if (s < 0) throw InputError(field, "must be integers >= 0, got " + std::to_string(s));
+    if (!seen.insert(s).second) throw InputError(field, "lists " + std::to_string(s) + " twice");
+    seeds.push_back(static_cast<std::uint64_t>(s));
+  }
+  const auto irr = entry.find("irregularities");
+  const bool synthetic = irr != entry.end() && irr->is_object() && irr->contains("synthetic") &&
+                         irr->at("synthetic").is_object();
+  if (!synthetic) {
+    throw InputError(field,
+                     "needs the condition's own synthetic irregularities "
+                     "(\"irregularities\": {\"synthetic\": {...}}) to take the seeds");
+  }
+  if (irr->at("synthetic").contains("seed")) {
+    throw InputError(r.field("irregularities") + ".synthetic.seed",
+                     "is given by the condition's seeds; leave it out");
+  }
+  return seeds;
+}
+
 }  // namespace
+
+std::vector<ConditionSource> condition_sources(const nlohmann::json& root) {
+  std::vector<ConditionSource> out;
+  if (!root.is_object() || !root.contains("conditions") || !root.at("conditions").is_array()) {
+    return out;
+  }
+  const nlohmann::json& list = root.at("conditions");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const nlohmann::json& c = list[i];
+    const auto seeds = c.is_object() ? c.find("seeds") : c.end();
+    if (!c.is_object() || seeds == c.end() || !seeds->is_array()) {
+      out.push_back({i, std::nullopt});
+      continue;
+    }
+    for (const nlohmann::json& s : *seeds) {
+      if (s.is_number_integer() && s.get<long long>() >= 0) {
+        out.push_back({i, static_cast<std::uint64_t>(s.get<long long>())});
+      }
+    }
+  }
+  return out;
+}
 
 std::vector<OperatingCondition> parse_conditions(const nlohmann::json& conditions) {
   if (!conditions.is_array() || conditions.empty()) {
@@ -74,6 +124,17 @@ std::vector<OperatingCondition> parse_conditions(const nlohmann::json& condition
   }
   std::vector<OperatingCondition> out;
   std::set<std::string> names;
+  const auto add = [&](OperatingCondition c, const std::string& field) {
+    check_name(field, c.name);
+    if (!names.insert(c.name).second) {
+      throw InputError(field, "\"" + c.name + "\" names two conditions");
+    }
+    out.push_back(std::move(c));
+    if (out.size() > kMaxConditions) {
+      throw InputError("conditions", "has more than " + std::to_string(kMaxConditions) +
+                                         " conditions (each of an entry's seeds counts one)");
+    }
+  };
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     if (!conditions[i].is_object()) {
       throw InputError(element_path(i),
@@ -81,11 +142,8 @@ std::vector<OperatingCondition> parse_conditions(const nlohmann::json& condition
     }
     JsonReader r(conditions[i], element_path(i));
     OperatingCondition c;
+    c.entry = i;
     c.name = r.string("name");
-    check_name(r.field("name"), c.name);
-    if (!names.insert(c.name).second) {
-      throw InputError(r.field("name"), "\"" + c.name + "\" names two conditions");
-    }
     c.description = r.string_or("description", "");
     c.speed = r.number("speed_mps");
     require_positive(r.field("speed_mps"), c.speed);
@@ -116,8 +174,19 @@ std::vector<OperatingCondition> parse_conditions(const nlohmann::json& condition
                          "must be a parameter object or a file name, got " + v.dump());
       }
     }
+    std::vector<std::uint64_t> seeds;
+    if (r.has("seeds")) seeds = read_seeds(r, conditions[i]);
     r.finish();
-    out.push_back(std::move(c));
+    if (seeds.empty()) {
+      add(std::move(c), r.field("name"));
+      continue;
+    }
+    for (std::uint64_t seed : seeds) {
+      OperatingCondition realisation = c;
+      realisation.name = c.name + "-s" + std::to_string(seed);
+      realisation.seed = seed;
+      add(std::move(realisation), r.field("seeds"));
+    }
   }
   return out;
 }
@@ -125,18 +194,21 @@ std::vector<OperatingCondition> parse_conditions(const nlohmann::json& condition
 nlohmann::json condition_case(const nlohmann::json& root, std::size_t index,
                               const std::string& base_directory) {
   const nlohmann::json& list = root.at("conditions");
-  const nlohmann::json& condition = list.at(index);
+  const std::vector<ConditionSource> sources = condition_sources(root);
+  const ConditionSource source = sources.at(index);
+  const nlohmann::json& condition = list.at(source.entry);
   nlohmann::json out = root;
   out.erase("conditions");
   out.erase("optimisation");
-  const std::string condition_name = condition.at("name").get<std::string>();
+  std::string condition_name = condition.at("name").get<std::string>();
+  if (source.seed) condition_name += "-s" + std::to_string(*source.seed);
   const auto case_name = root.find("name");
   out["name"] = case_name != root.end() && case_name->is_string()
                     ? case_name->get<std::string>() + "-" + condition_name
                     : condition_name;
   if (condition.contains("description")) out["description"] = condition.at("description");
   out["speed_mps"] = condition.at("speed_mps");
-  const std::string path = element_path(index);
+  const std::string path = element_path(source.entry);
   nlohmann::json vehicle =
       condition.contains("vehicle")
           ? vehicle_content(condition.at("vehicle"), path + ".vehicle", base_directory)
@@ -160,6 +232,9 @@ nlohmann::json condition_case(const nlohmann::json& root, std::size_t index,
     nlohmann::json irregularities = condition.at("irregularities");
     track::inline_measured_file(irregularities, base_directory,
                                 path + ".irregularities.measured.file");
+    if (source.seed && irregularities.contains("synthetic")) {
+      irregularities["synthetic"]["seed"] = *source.seed;
+    }
     if (track.is_object()) track["irregularities"] = std::move(irregularities);
     out["track"] = std::move(track);
   }
@@ -168,8 +243,11 @@ nlohmann::json condition_case(const nlohmann::json& root, std::size_t index,
 
 std::vector<std::string> condition_names(const nlohmann::json& root) {
   std::vector<std::string> names;
-  if (!root.is_object() || !root.contains("conditions")) return names;
-  for (const auto& c : root.at("conditions")) names.push_back(c.at("name").get<std::string>());
+  for (const ConditionSource& s : condition_sources(root)) {
+    std::string name = root.at("conditions").at(s.entry).at("name").get<std::string>();
+    if (s.seed) name += "-s" + std::to_string(*s.seed);
+    names.push_back(std::move(name));
+  }
   return names;
 }
 

@@ -5,6 +5,7 @@
 // one way such a case is made, for the jobs sent to workers and for `tcopt simulate` alike.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,14 +25,29 @@ struct OperatingCondition {
   /// The condition has its own track irregularities (its "irregularities", in place of the
   /// track's): one realisation or one measured line per condition.
   bool own_irregularities = false;
+  /// Its entry in the file's "conditions" array: an entry that lists "seeds" is one condition
+  /// per seed, each a realisation of its synthetic irregularities, named "<name>-s<seed>".
+  std::size_t entry = 0;
+  std::optional<std::uint64_t> seed;
 };
 
+/// Where each condition of `root` comes from, in order: its entry in root["conditions"] and,
+/// for an entry with "seeds", the seed of its realisation. Reads what it needs without
+/// validating (parse_conditions does).
+struct ConditionSource {
+  std::size_t entry = 0;
+  std::optional<std::uint64_t> seed;
+};
+std::vector<ConditionSource> condition_sources(const nlohmann::json& root);
+
 /// Reads and checks the "conditions" array (path "conditions"): strict keys, names unique,
-/// at most kMaxConditions. Throws InputError naming conditions[i].field with the allowed
-/// range. The vehicles are checked by parse_case on each condition_case().
+/// at most kMaxConditions (an entry's "seeds" counted one condition each). Throws InputError naming
+/// conditions[i].field with the allowed range. The vehicles are checked by parse_case on each
+/// condition_case().
 std::vector<OperatingCondition> parse_conditions(const nlohmann::json& conditions);
 
-/// The single-condition case of condition `index` of `root` (a case with "conditions"): the
+/// The single-condition case of condition `index` of `root` (a case with "conditions"; the
+/// index counts an entry's "seeds" one condition each, as parse_conditions does): the
 /// case without "conditions" and "optimisation", with the condition's speed_mps, its vehicle
 /// (the condition's, else the case's, else the shipped default) as content, the friction
 /// override written into that vehicle's wheel data, the condition's own "irregularities" (if

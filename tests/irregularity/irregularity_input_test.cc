@@ -266,6 +266,58 @@ TEST(IrregularityInput, EachConditionCanRunOnItsOwnRealisation) {
   }
 }
 
+TEST(IrregularityInput, AConditionsSeedsAreItsRealisations) {
+  nlohmann::json root = straight_case(200.0, 20.0, track_with(synthetic({})));
+  nlohmann::json spectrum = synthetic({{"level", "high"}});
+  spectrum["synthetic"].erase("seed");
+  root["conditions"] = {{{"name", "fast"}, {"speed_mps", 40.0}},
+                        {{"name", "rough"},
+                         {"speed_mps", 30.0},
+                         {"weight", 0.5},
+                         {"seeds", {3, 5, 8}},
+                         {"irregularities", spectrum}}};
+  const cases::Case c = cases::parse_case(root);
+  ASSERT_EQ(c.conditions.size(), 4u);
+  EXPECT_EQ(cases::condition_names(root),
+            (std::vector<std::string>{"fast", "rough-s3", "rough-s5", "rough-s8"}));
+  for (std::size_t i = 1; i < 4; ++i) {
+    EXPECT_EQ(c.conditions[i].entry, 1u);
+    EXPECT_EQ(c.conditions[i].weight, 0.5);
+    const nlohmann::json job = cases::condition_case(root, i);
+    EXPECT_EQ(job.at("name"), "straight-irregular-" + c.conditions[i].name);
+    const cases::Case k = cases::parse_case(job);
+    const auto& s = std::get<SyntheticIrregularitySpec>(k.track.irregularities->source);
+    EXPECT_EQ(s.seed, *c.conditions[i].seed);
+    EXPECT_EQ(s.spectrum.level, 1);
+    EXPECT_EQ(k.speed, 30.0);
+  }
+  // Refusals name the entry.
+  const auto refused = [](nlohmann::json r) {
+    try {
+      (void)cases::parse_case(r);
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("accepted");
+  };
+  nlohmann::json bad = root;
+  bad["conditions"][1]["irregularities"]["synthetic"]["seed"] = 1;
+  EXPECT_EQ(refused(bad), "conditions[1].irregularities.synthetic.seed");
+  bad = root;
+  bad["conditions"][1].erase("irregularities");
+  EXPECT_EQ(refused(bad), "conditions[1].seeds");
+  bad = root;
+  bad["conditions"][1]["seeds"] = {3, 3};
+  EXPECT_EQ(refused(bad), "conditions[1].seeds");
+  bad = root;
+  bad["conditions"][1]["seeds"] = nlohmann::json::array();
+  for (int i = 0; i < 16; ++i) bad["conditions"][1]["seeds"].push_back(i);
+  EXPECT_EQ(refused(bad), "conditions");  // 17 conditions
+  bad = root;
+  bad["conditions"][1]["irregularities"]["synthetic"]["level"] = "medium";
+  EXPECT_EQ(refused(bad), "conditions[1].irregularities.synthetic.level");
+}
+
 std::string bits(double v) {
   std::uint64_t u;
   std::memcpy(&u, &v, sizeof u);
