@@ -182,15 +182,24 @@ void check_run_extent(const Case& c, double route_length_m) {
 
 /// Parses condition `index`'s own case, so that every condition of a case that parses
 /// simulates; its errors name the condition (conditions[i].speed_mps, conditions[i].vehicle.*).
-void check_condition(const nlohmann::json& root, std::size_t index,
+void check_condition(const nlohmann::json& root, std::size_t index, std::size_t entry,
                      const std::string& base_directory) {
-  const std::string prefix = "conditions[" + std::to_string(index) + "]";
-  const bool own_vehicle = root.at("conditions").at(index).contains("vehicle");
+  // Errors name the condition's entry in the file (one entry may list several seeds).
+  const std::string prefix = "conditions[" + std::to_string(entry) + "]";
+  const bool own_vehicle = root.at("conditions").at(entry).contains("vehicle");
+  const bool own_irregularities = root.at("conditions").at(entry).contains("irregularities");
   try {
     (void)parse_case(condition_case(root, index, base_directory), "condition", "");
   } catch (const InputError& e) {
     const std::string& field = e.field();
     if (field.rfind(prefix, 0) == 0) throw;
+    const std::string track_irregularities = "track.irregularities";
+    if (own_irregularities && field.rfind(track_irregularities, 0) == 0) {
+      // The condition's own irregularities, which its case carries in the track.
+      const std::string what = std::string(e.what()).substr(field.size() + 2);
+      throw InputError(prefix + ".irregularities" + field.substr(track_irregularities.size()),
+                       what);
+    }
     const bool in_vehicle = field == "vehicle" || field.rfind("vehicle.", 0) == 0;
     if (in_vehicle && !own_vehicle) throw;  // the case's own vehicle, shared by the conditions
     const std::string what = std::string(e.what()).substr(field.size() + 2);
@@ -233,6 +242,12 @@ Case parse_case(const nlohmann::json& root, const std::string& default_name,
   r.finish();
   const track::Route check(c.route);  // semantic validation with the same field names
   check_run_extent(c, check.length());
+  if (c.track.irregularities) {
+    // Measured samples must lie on the route, and a realisation within 50 mm (built here, once
+    // per process, so that the evaluations find it made).
+    track::check_within_route(*c.track.irregularities, check.length(), "track.irregularities");
+    (void)track::shared_irregularities(*c.track.irregularities, check.length());
+  }
   if (c.synthetic && !c.synthetic->target.empty()) {
     for (const track::SectionSpec& s : c.route.sections) {
       if (s.kind != track::SectionKind::kTransition ||
@@ -249,7 +264,9 @@ Case parse_case(const nlohmann::json& root, const std::string& default_name,
       break;
     }
   }
-  for (std::size_t i = 0; i < c.conditions.size(); ++i) check_condition(root, i, base_directory);
+  for (std::size_t i = 0; i < c.conditions.size(); ++i) {
+    check_condition(root, i, c.conditions[i].entry, base_directory);
+  }
   return c;
 }
 

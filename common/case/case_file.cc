@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "common/track/irregularities.h"
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
 
@@ -10,6 +11,8 @@ namespace tcopt::cases {
 
 nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_directory) {
   if (!root.is_object()) return root;  // parse_case names the problem
+  // A track file's own references are relative to its folder.
+  std::string track_directory = base_directory;
   for (const char* field : {"vehicle", "track"}) {
     auto it = root.find(field);
     if (it == root.end() || !it->is_string()) continue;
@@ -20,6 +23,13 @@ nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_
       throw InputError(field,
                        std::string("names a parameter file that cannot be used: ") + e.what());
     }
+    if (std::string(field) == "track") track_directory = file.parent_path().string();
+  }
+  // A measured irregularity file named in the track, or in a condition, becomes its samples.
+  if (auto track = root.find("track"); track != root.end() && track->is_object()) {
+    if (auto irr = track->find("irregularities"); irr != track->end()) {
+      track::inline_measured_file(*irr, track_directory, "track.irregularities.measured.file");
+    }
   }
   // Each condition's own vehicle file travels as its content too.
   auto conditions = root.find("conditions");
@@ -27,6 +37,11 @@ nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_
     for (std::size_t i = 0; i < conditions->size(); ++i) {
       auto& c = (*conditions)[i];
       if (!c.is_object()) continue;
+      if (auto irr = c.find("irregularities"); irr != c.end()) {
+        track::inline_measured_file(
+            *irr, base_directory,
+            "conditions[" + std::to_string(i) + "].irregularities.measured.file");
+      }
       auto it = c.find("vehicle");
       if (it == c.end() || !it->is_string()) continue;
       const std::filesystem::path file = resolve_relative(it->get<std::string>(), base_directory);
