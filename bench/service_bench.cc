@@ -8,13 +8,13 @@
 #include <filesystem>
 #include <thread>
 
-#include "client/child_process.h"
 #include "client/service_client.h"
+#include "common/util/child_process.h"
 #include "common/util/json_reader.h"
 
 namespace {
 
-using tcopt::coordinator::ChildProcess;
+using tcopt::ChildProcess;
 using tcopt::coordinator::ServiceClient;
 
 /// A coordinator with `workers` workers in a fresh directory, stopped when destroyed.

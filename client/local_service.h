@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "client/child_process.h"
+#include "common/util/child_process.h"
 
 namespace tcopt::coordinator {
 

@@ -14,10 +14,10 @@
 #include <sstream>
 #include <thread>
 
-#include "client/child_process.h"
 #include "client/local_service.h"
 #include "common/case/case.h"
 #include "common/track/route.h"
+#include "common/util/child_process.h"
 #include "common/util/csv_writer.h"
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"

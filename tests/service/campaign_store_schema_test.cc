@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/util/child_process.h"
 #include "coordinator/campaign_store.h"
-#include "client/child_process.h"
 #include "proto/case_hash.h"
 #include "proto/codec.h"
 #include "tests/support/run_command.h"

@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "client/child_process.h"
 #include "client/service_client.h"
+#include "common/util/child_process.h"
 #include "common/util/json_reader.h"
 #include "tests/support/run_command.h"
 
@@ -85,7 +85,7 @@ class ServiceUnderTest {
         argv.insert(argv.end(), {option, option == std::string("--liveness") ? "20" : "0.1"});
     }
     argv.insert(argv.end(), extra.begin(), extra.end());
-    coordinator_ = std::make_unique<coordinator::ChildProcess>(argv, coordinator_log().string());
+    coordinator_ = std::make_unique<ChildProcess>(argv, coordinator_log().string());
   }
 
   /// Starts one more worker; returns its index.
@@ -94,12 +94,12 @@ class ServiceUnderTest {
                                      "--heartbeat-s", "0.1",    "--liveness", "20"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     const auto log = dir_ / ("worker" + std::to_string(workers_.size()) + ".log");
-    workers_.push_back(std::make_unique<coordinator::ChildProcess>(argv, log.string()));
+    workers_.push_back(std::make_unique<ChildProcess>(argv, log.string()));
     return static_cast<int>(workers_.size()) - 1;
   }
 
-  coordinator::ChildProcess& coordinator() { return *coordinator_; }
-  coordinator::ChildProcess& worker(int i) { return *workers_.at(i); }
+  ChildProcess& coordinator() { return *coordinator_; }
+  ChildProcess& worker(int i) { return *workers_.at(i); }
 
   std::unique_ptr<coordinator::ServiceClient> client(double timeout_s = 5.0) {
     return std::make_unique<coordinator::ServiceClient>(api_endpoint_, transport::ClientKeys{},
@@ -124,8 +124,8 @@ class ServiceUnderTest {
   std::filesystem::path dir_;
   std::string worker_endpoint_;
   std::string api_endpoint_;
-  std::unique_ptr<coordinator::ChildProcess> coordinator_;
-  std::vector<std::unique_ptr<coordinator::ChildProcess>> workers_;
+  std::unique_ptr<ChildProcess> coordinator_;
+  std::vector<std::unique_ptr<ChildProcess>> workers_;
 };
 
 }  // namespace tcopt::test_support

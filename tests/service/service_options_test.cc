@@ -13,7 +13,7 @@
 #include <set>
 #include <string>
 
-#include "client/child_process.h"
+#include "common/util/child_process.h"
 #include "evaluation/job_evaluator.h"
 #include "proto/codec.h"
 #include "tests/service/service_fixture.h"
@@ -129,11 +129,11 @@ TEST(ServiceOptions, InsecureLetsANonLoopbackBindServe) {
   const auto dir = test_support::fresh_dir("options_insecure");
   const int port = free_tcp_port();
   const std::string api = "ipc://" + (dir / "a.sock").string();
-  coordinator::ChildProcess coordinator(
+  ChildProcess coordinator(
       {TCOPT_BINARY, "coordinator", "--bind", "tcp://0.0.0.0:" + std::to_string(port), "--api", api,
        "--store", (dir / "store").string(), "--insecure"},
       (dir / "coordinator.log").string());
-  coordinator::ChildProcess worker(
+  ChildProcess worker(
       {TCOPT_BINARY, "worker", "--connect", "tcp://127.0.0.1:" + std::to_string(port)},
       (dir / "worker.log").string());
   coordinator::ServiceClient client(api, transport::ClientKeys{}, 5.0);

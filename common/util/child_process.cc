@@ -1,4 +1,4 @@
-#include "client/child_process.h"
+#include "common/util/child_process.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -13,7 +13,7 @@
 
 extern char** environ;
 
-namespace tcopt::coordinator {
+namespace tcopt {
 
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& output_path) {
   std::vector<char*> args;
@@ -26,6 +26,9 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
                                      O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
+  // Descriptors the parent opened without close-on-exec (a listening socket, say) must not
+  // outlive it in the child: a restarted coordinator could not bind its port again.
+  posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
   const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
@@ -53,6 +56,11 @@ bool ChildProcess::running() {
   }
   pid_ = -1;
   return false;
+}
+
+std::optional<int> ChildProcess::poll_exit() {
+  if (running()) return std::nullopt;
+  return exit_code_;
 }
 
 std::optional<int> ChildProcess::wait_for_exit(double timeout_s) {
@@ -95,4 +103,4 @@ std::string current_executable() {
   return std::string(path, static_cast<std::size_t>(n));
 }
 
-}  // namespace tcopt::coordinator
+}  // namespace tcopt

@@ -1,4 +1,7 @@
 #pragma once
+// Child processes without a shell: the embedded service's coordinator and workers (client/),
+// the coordinator's hosted optimisations (coordinator/), the tests' service processes. In
+// common/ so that both the coordinator and the client may use it (neither includes the other).
 
 #include <sys/types.h>
 
@@ -6,14 +9,16 @@
 #include <string>
 #include <vector>
 
-namespace tcopt::coordinator {
+namespace tcopt {
 
 /// A child process started with posix_spawn (no shell). The destructor stops it (SIGTERM,
 /// then SIGKILL after a grace period) so no child outlives its owner.
 class ChildProcess {
  public:
   /// Starts `argv[0]` with the arguments `argv`; its stdout and stderr are appended to
-  /// `output_path` when given (else inherited). Throws std::runtime_error if it cannot start.
+  /// `output_path` when given (else inherited). It inherits no other file descriptor (a
+  /// coordinator's sockets and store stay its own). Throws std::runtime_error if it cannot
+  /// start.
   explicit ChildProcess(const std::vector<std::string>& argv, const std::string& output_path = "");
   ~ChildProcess();
   ChildProcess(ChildProcess&& other) noexcept;
@@ -23,6 +28,9 @@ class ChildProcess {
   pid_t pid() const { return pid_; }
   /// True while the child has not exited (reaps it if it has).
   bool running();
+  /// Never waits: the exit code (as stop()'s) once the child has exited, reaping it;
+  /// nullopt while it runs.
+  std::optional<int> poll_exit();
   /// SIGTERM, wait up to `grace_s`, then SIGKILL; returns the exit code (128+signal if killed,
   /// -1 if it was already reaped).
   int stop(double grace_s = 5.0);
@@ -41,4 +49,4 @@ class ChildProcess {
 /// Path of the running executable (/proc/self/exe).
 std::string current_executable();
 
-}  // namespace tcopt::coordinator
+}  // namespace tcopt
