@@ -323,6 +323,58 @@ Message read_cancel_reply(JsonReader& r) {
 
 Message read_progress_reply(JsonReader& r) { return ProgressReply{read_id(r, "study")}; }
 
+Message read_optimise_submit(JsonReader& r) {
+  OptimiseSubmit m;
+  // The case's own fields (and its optimisation section) are the coordinator's to check: it
+  // reads them with the parsers `tcopt optimise` uses, naming the field.
+  m.case_content = r.value("case");
+  if (!m.case_content.is_object()) throw InputError(r.field("case"), "must be an object");
+  if (r.has("name")) m.name = read_optimisation_name(r, "name");
+  if (r.has("idempotency_key")) m.idempotency_key = read_id(r, "idempotency_key");
+  return m;
+}
+
+Message read_optimise_submit_reply(JsonReader& r) {
+  OptimiseSubmitReply m;
+  m.optimisation = read_integer(r, "optimisation", 1, kMaxCount);
+  m.created = read_bool(r, "created");
+  return m;
+}
+
+Message read_optimisation_status(JsonReader& r) {
+  return OptimisationStatusRequest{read_integer(r, "optimisation", 1, kMaxCount)};
+}
+
+Message read_optimisation_status_reply(JsonReader& r) {
+  OptimisationStatusReply m;
+  m.optimisation = read_integer(r, "optimisation", 1, kMaxCount);
+  m.name = read_optimisation_name(r, "name");
+  m.state = read_optimisation_state(r, "state");
+  m.evaluations = read_integer(r, "evaluations", 0, kMaxCount);
+  m.budget = read_integer(r, "budget", 0, kMaxCount);
+  m.objective = read_text(r, "objective", true);
+  if (r.has("best")) {
+    m.best = r.number("best");
+    require_finite(r.field("best"), *m.best);
+  }
+  m.termination = read_text(r, "termination", true);
+  m.message = read_text(r, "message", true);
+  m.directory = read_text(r, "directory", true);
+  m.starts = read_integer(r, "starts", 0, kMaxCount);
+  return m;
+}
+
+Message read_optimisation_cancel(JsonReader& r) {
+  return OptimisationCancelRequest{read_integer(r, "optimisation", 1, kMaxCount)};
+}
+
+Message read_optimisation_cancel_reply(JsonReader& r) {
+  OptimisationCancelReply m;
+  m.optimisation = read_integer(r, "optimisation", 1, kMaxCount);
+  m.state = read_optimisation_state(r, "state");
+  return m;
+}
+
 /// The body of a message of type `type`; decode() checks that no key is left unread.
 Message read_body(std::string_view type, JsonReader& r) {
   using Decoder = Message (*)(JsonReader&);
@@ -342,6 +394,12 @@ Message read_body(std::string_view type, JsonReader& r) {
       {type::kCancelReply, read_cancel_reply},
       {type::kProgress, read_progress},
       {type::kProgressReply, read_progress_reply},
+      {type::kOptimiseSubmit, read_optimise_submit},
+      {type::kOptimiseSubmitReply, read_optimise_submit_reply},
+      {type::kOptimisationStatus, read_optimisation_status},
+      {type::kOptimisationStatusReply, read_optimisation_status_reply},
+      {type::kOptimisationCancel, read_optimisation_cancel},
+      {type::kOptimisationCancelReply, read_optimisation_cancel_reply},
   };
   const auto it = decoders.find(type);
   if (it == decoders.end()) {

@@ -133,6 +133,34 @@ json body(const ProgressReport& m) {
   return j;
 }
 json body(const ProgressReply& m) { return {{"study", m.study}}; }
+json body(const OptimiseSubmit& m) {
+  json j = {{"case", m.case_content}};
+  if (!m.name.empty()) j["name"] = m.name;
+  if (!m.idempotency_key.empty()) j["idempotency_key"] = m.idempotency_key;
+  return j;
+}
+json body(const OptimiseSubmitReply& m) {
+  return {{"optimisation", m.optimisation}, {"created", m.created}};
+}
+json body(const OptimisationStatusRequest& m) { return {{"optimisation", m.optimisation}}; }
+json body(const OptimisationStatusReply& m) {
+  json j = {{"optimisation", m.optimisation},
+            {"name", m.name},
+            {"state", m.state},
+            {"evaluations", m.evaluations},
+            {"budget", m.budget},
+            {"objective", m.objective},
+            {"termination", m.termination},
+            {"message", m.message},
+            {"directory", m.directory},
+            {"starts", m.starts}};
+  if (m.best) j["best"] = *m.best;
+  return j;
+}
+json body(const OptimisationCancelRequest& m) { return {{"optimisation", m.optimisation}}; }
+json body(const OptimisationCancelReply& m) {
+  return {{"optimisation", m.optimisation}, {"state", m.state}};
+}
 
 template <class T>
 constexpr std::string_view name_of() {
@@ -151,6 +179,16 @@ constexpr std::string_view name_of() {
   if constexpr (std::is_same_v<T, CancelReply>) return type::kCancelReply;
   if constexpr (std::is_same_v<T, ProgressReport>) return type::kProgress;
   if constexpr (std::is_same_v<T, ProgressReply>) return type::kProgressReply;
+  if constexpr (std::is_same_v<T, OptimiseSubmit>) return type::kOptimiseSubmit;
+  if constexpr (std::is_same_v<T, OptimiseSubmitReply>) return type::kOptimiseSubmitReply;
+  if constexpr (std::is_same_v<T, OptimisationStatusRequest>) return type::kOptimisationStatus;
+  if constexpr (std::is_same_v<T, OptimisationStatusReply>) {
+    return type::kOptimisationStatusReply;
+  }
+  if constexpr (std::is_same_v<T, OptimisationCancelRequest>) return type::kOptimisationCancel;
+  if constexpr (std::is_same_v<T, OptimisationCancelReply>) {
+    return type::kOptimisationCancelReply;
+  }
 }
 
 }  // namespace

@@ -187,6 +187,25 @@ std::string read_word(JsonReader& r, std::string_view key,
   throw InputError(r.field(key), "'" + v + "' is not one of " + list);
 }
 
+std::string read_optimisation_name(JsonReader& r, std::string_view key) {
+  const std::string name = r.string(key);
+  if (name.empty() || name.size() > kMaxOptimisationName) {
+    throw InputError(r.field(key), "must have 1.." + std::to_string(kMaxOptimisationName) +
+                                       " characters, got " + std::to_string(name.size()));
+  }
+  for (char c : name) {
+    if (!is_identifier_char(c) && c != '-' && c != '.') {
+      throw InputError(r.field(key), "'" + name + "' may hold only letters, digits and _-.");
+    }
+  }
+  if (name.front() == '.') throw InputError(r.field(key), "'" + name + "' must not start with '.'");
+  return name;
+}
+
+std::string read_optimisation_state(JsonReader& r, std::string_view key) {
+  return read_word(r, key, {"queued", "running", "done", "failed", "cancelled"});
+}
+
 std::vector<double> read_numbers(const json& v, const std::string& field, std::size_t most) {
   if (!v.is_array() || v.size() > most) {
     throw InputError(field, "must be an array of at most " + std::to_string(most) + " numbers");

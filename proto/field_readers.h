@@ -31,6 +31,11 @@ std::string read_text(JsonReader& r, std::string_view key, bool required);
 std::int64_t read_integer(JsonReader& r, std::string_view key, std::int64_t lo, std::int64_t hi);
 double read_non_negative(JsonReader& r, std::string_view key);
 bool read_bool(JsonReader& r, std::string_view key);
+/// A hosted optimisation's name: 1..kMaxOptimisationName characters of [A-Za-z0-9_.-], not
+/// starting with '.' (it names a file: never "..", never hidden).
+std::string read_optimisation_name(JsonReader& r, std::string_view key);
+/// The states of a hosted optimisation: queued, running, done, failed, cancelled.
+std::string read_optimisation_state(JsonReader& r, std::string_view key);
 /// One of `allowed` (a closed set of words).
 std::string read_word(JsonReader& r, std::string_view key,
                       std::initializer_list<std::string_view> allowed);

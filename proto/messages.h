@@ -235,8 +235,61 @@ struct ProgressReply {
   std::string study;
 };
 
-using Message = std::variant<Job, Result, Ready, Heartbeat, Error, SubmitRequest, SubmitReply,
-                             StatusRequest, StatusReply, ResultsRequest, ResultsReply,
-                             CancelRequest, CancelReply, ProgressReport, ProgressReply>;
+/// Client → coordinator: run an optimisation on the coordinator (a hosted optimisation,
+/// docs/service.md "Hosted optimisations"). The client may disconnect once it has the id; the
+/// coordinator runs it to the end, resuming it after a restart of its own.
+struct OptimiseSubmit {
+  /// A self-contained case (its vehicle and track files' content in place of their names)
+  /// with its "optimisation" section (defaults without one).
+  nlohmann::json case_content;
+  /// The case's name when the case has none (`tcopt optimise` gives its file's stem): 1 to
+  /// kMaxOptimisationName characters of [A-Za-z0-9_.-], not starting with '.'. Empty: "case".
+  std::string name;
+  /// Chosen by the client (an id, 1..64 characters): a submission repeated with the same key
+  /// returns the optimisation the first one created and starts no second search. Empty: none.
+  std::string idempotency_key;
+};
+
+struct OptimiseSubmitReply {
+  std::int64_t optimisation = 0;
+  bool created = true;  ///< false: the key was seen before; this is the first one's optimisation
+};
+
+struct OptimisationStatusRequest {
+  std::int64_t optimisation = 0;
+};
+
+/// Where a hosted optimisation stands. `evaluations`, `best` and `termination` come from the
+/// progress its process writes (absent or 0 before its first evaluation).
+struct OptimisationStatusReply {
+  std::int64_t optimisation = 0;
+  std::string name;
+  std::string state;             ///< queued, running, done, failed, cancelled
+  std::int64_t evaluations = 0;  ///< evaluations of its current run so far
+  std::int64_t budget = 0;       ///< the optimiser's max_evaluations
+  std::string objective;         ///< what `best` measures, e.g. "QF7"
+  std::optional<double> best;    ///< the best usable objective so far (none yet: absent)
+  std::string termination;       ///< how the search ended (done only), e.g. "converged"
+  std::string message;           ///< why it is queued, failed or was cancelled
+  std::string directory;         ///< its output directory on the coordinator's machine
+  std::int64_t starts = 0;       ///< times its process was started (more after restarts)
+};
+
+struct OptimisationCancelRequest {
+  std::int64_t optimisation = 0;
+};
+
+struct OptimisationCancelReply {
+  std::int64_t optimisation = 0;
+  /// Its state afterwards: cancelled, or done / failed when it had ended before the cancel.
+  std::string state;
+};
+
+using Message =
+    std::variant<Job, Result, Ready, Heartbeat, Error, SubmitRequest, SubmitReply, StatusRequest,
+                 StatusReply, ResultsRequest, ResultsReply, CancelRequest, CancelReply,
+                 ProgressReport, ProgressReply, OptimiseSubmit, OptimiseSubmitReply,
+                 OptimisationStatusRequest, OptimisationStatusReply, OptimisationCancelRequest,
+                 OptimisationCancelReply>;
 
 }  // namespace tcopt::proto

@@ -41,6 +41,9 @@ inline constexpr std::size_t kMaxProgressPoints = 1000;
 inline constexpr std::size_t kMaxShapeSamples = 1000;
 /// A submission's priority lies in [-kMaxPriority, kMaxPriority] (default 0).
 inline constexpr int kMaxPriority = 1000;
+/// A hosted optimisation's name (optimise_submit "name"): at most this many characters of
+/// [A-Za-z0-9_.-], not starting with '.', since it becomes the name of its case file.
+inline constexpr std::size_t kMaxOptimisationName = 64;
 
 /// Message type names ("type" field).
 namespace type {
@@ -59,6 +62,12 @@ inline constexpr std::string_view kCancel = "cancel";
 inline constexpr std::string_view kCancelReply = "cancel_reply";
 inline constexpr std::string_view kProgress = "progress";
 inline constexpr std::string_view kProgressReply = "progress_reply";
+inline constexpr std::string_view kOptimiseSubmit = "optimise_submit";
+inline constexpr std::string_view kOptimiseSubmitReply = "optimise_submit_reply";
+inline constexpr std::string_view kOptimisationStatus = "optimisation_status";
+inline constexpr std::string_view kOptimisationStatusReply = "optimisation_status_reply";
+inline constexpr std::string_view kOptimisationCancel = "optimisation_cancel";
+inline constexpr std::string_view kOptimisationCancelReply = "optimisation_cancel_reply";
 }  // namespace type
 
 /// Error codes carried by an "error" message.
@@ -69,8 +78,8 @@ inline constexpr std::string_view kTooDeep = "too_deep";        ///< over kMaxNe
 inline constexpr std::string_view kBadVersion = "bad_version";  ///< wrong "protocol"
 inline constexpr std::string_view kInvalid = "invalid";         ///< types, ranges, unknown keys
 inline constexpr std::string_view kUnexpected = "unexpected";   ///< valid type, wrong socket
-inline constexpr std::string_view kNotFound = "not_found";      ///< unknown campaign
-inline constexpr std::string_view kRefused = "refused";         ///< e.g. model version mismatch
+inline constexpr std::string_view kNotFound = "not_found";  ///< unknown campaign or optimisation
+inline constexpr std::string_view kRefused = "refused";     ///< e.g. model version mismatch
 inline constexpr std::string_view kUnknownWorker = "unknown_worker";  ///< announce yourself again
 inline constexpr std::string_view kInternal = "internal";             ///< the coordinator failed
 }  // namespace error_code

@@ -1,0 +1,129 @@
+// The hosted optimisations' messages: optimise_submit, optimisation_status and
+// optimisation_cancel and their replies round-trip, and every field is refused with its name.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "proto/codec.h"
+#include "proto/protocol.h"
+
+namespace tcopt::proto {
+namespace {
+
+using nlohmann::json;
+
+const json kCase = {
+    {"route", {{"length_m", 10.0}}}, {"speed_mps", 20.0}, {"optimisation", {{"objective", "QF7"}}}};
+
+template <class T>
+T round_trip(const T& message) {
+  return std::get<T>(decode(encode(message)));
+}
+
+/// The refusal of `j` as "code: message"; "accepted" when it decodes.
+std::string refusal(const json& j) {
+  try {
+    decode(j.dump());
+  } catch (const ProtocolError& e) {
+    return e.code() + ": " + e.what();
+  }
+  return "accepted";
+}
+
+json with(json j, const std::string& key, json value) {
+  j[key] = std::move(value);
+  return j;
+}
+
+json submit() { return json::parse(encode(OptimiseSubmit{kCase, "paper-route", "o-1"})); }
+
+TEST(OptimisationMessages, SubmitRoundTripsWithAndWithoutItsOptionalFields) {
+  const OptimiseSubmit back = round_trip(OptimiseSubmit{kCase, "paper-route", "o-1"});
+  EXPECT_EQ(back.case_content, kCase);
+  EXPECT_EQ(back.name, "paper-route");
+  EXPECT_EQ(back.idempotency_key, "o-1");
+  const OptimiseSubmit bare = round_trip(OptimiseSubmit{kCase, "", ""});
+  EXPECT_TRUE(bare.name.empty());
+  EXPECT_TRUE(bare.idempotency_key.empty());
+  EXPECT_EQ(json::parse(encode(OptimiseSubmit{kCase, "", ""})).count("name"), 0u);
+}
+
+TEST(OptimisationMessages, SubmitRefusesEachBadFieldNamingIt) {
+  EXPECT_EQ(refusal(with(submit(), "case", json::array())), "invalid: case: must be an object");
+  json no_case = submit();
+  no_case.erase("case");
+  EXPECT_EQ(refusal(no_case).rfind("invalid: case", 0), 0u) << refusal(no_case);
+  EXPECT_EQ(refusal(with(submit(), "name", "")),
+            "invalid: name: must have 1..64 characters, got 0");
+  EXPECT_EQ(refusal(with(submit(), "name", std::string(65, 'a'))),
+            "invalid: name: must have 1..64 characters, got 65");
+  EXPECT_EQ(refusal(with(submit(), "name", "..etc")),
+            "invalid: name: '..etc' must not start with '.'");
+  EXPECT_EQ(refusal(with(submit(), "name", "a/b")),
+            "invalid: name: 'a/b' may hold only letters, digits and _-.");
+  EXPECT_EQ(refusal(with(submit(), "name", 7)).rfind("invalid: name", 0), 0u);
+  EXPECT_EQ(refusal(with(submit(), "idempotency_key", "a b")),
+            "invalid: idempotency_key: 'a b' may hold only letters, digits and _-.:");
+  EXPECT_EQ(refusal(with(submit(), "budget", 5)).rfind("invalid: budget", 0), 0u)
+      << "an unknown key is refused, named";
+}
+
+TEST(OptimisationMessages, StatusAndCancelRequestsTakeAPositiveId) {
+  EXPECT_EQ(round_trip(OptimisationStatusRequest{42}).optimisation, 42);
+  EXPECT_EQ(round_trip(OptimisationCancelRequest{43}).optimisation, 43);
+  const json status = {{"protocol", 1}, {"type", "optimisation_status"}, {"optimisation", 0}};
+  EXPECT_EQ(refusal(status), "invalid: optimisation: 0 is outside [1, 9007199254740992]");
+  EXPECT_EQ(refusal(with(status, "optimisation", "1")).rfind("invalid: optimisation", 0), 0u);
+  json cancel = status;
+  cancel["type"] = "optimisation_cancel";
+  cancel["optimisation"] = -3;
+  EXPECT_EQ(refusal(cancel), "invalid: optimisation: -3 is outside [1, 9007199254740992]");
+}
+
+TEST(OptimisationMessages, RepliesRoundTrip) {
+  const OptimiseSubmitReply submitted = round_trip(OptimiseSubmitReply{7, false});
+  EXPECT_EQ(submitted.optimisation, 7);
+  EXPECT_FALSE(submitted.created);
+  OptimisationStatusReply s;
+  s.optimisation = 7;
+  s.name = "paper-route";
+  s.state = "done";
+  s.evaluations = 45;
+  s.budget = 100;
+  s.objective = "QF7";
+  s.best = 0.0380286;
+  s.termination = "converged";
+  s.directory = "/srv/store/optimisations/7";
+  s.starts = 2;
+  const OptimisationStatusReply back = round_trip(s);
+  EXPECT_EQ(back.state, "done");
+  EXPECT_EQ(back.evaluations, 45);
+  EXPECT_EQ(back.budget, 100);
+  EXPECT_EQ(back.best, 0.0380286);
+  EXPECT_EQ(back.termination, "converged");
+  EXPECT_EQ(back.directory, s.directory);
+  EXPECT_EQ(back.starts, 2);
+  s.best.reset();
+  s.state = "queued";
+  EXPECT_FALSE(round_trip(s).best.has_value());
+  EXPECT_EQ(round_trip(OptimisationCancelReply{7, "cancelled"}).state, "cancelled");
+}
+
+TEST(OptimisationMessages, StatusReplyRefusesAnUnknownStateAndANonFiniteBest) {
+  OptimisationStatusReply s;
+  s.optimisation = 1;
+  s.name = "x";
+  s.state = "running";
+  s.best = 1.0;
+  json j = json::parse(encode(s));
+  EXPECT_EQ(refusal(with(j, "state", "paused")),
+            "invalid: state: 'paused' is not one of queued, running, done, failed, cancelled");
+  EXPECT_EQ(refusal(with(j, "best", "low")).rfind("invalid: best", 0), 0u);
+  EXPECT_EQ(refusal(with(j, "evaluations", -1)),
+            "invalid: evaluations: -1 is outside [0, 9007199254740992]");
+  json cancel = json::parse(encode(OptimisationCancelReply{1, "cancelled"}));
+  EXPECT_EQ(refusal(with(cancel, "state", "")).rfind("invalid: state", 0), 0u);
+}
+
+}  // namespace
+}  // namespace tcopt::proto
