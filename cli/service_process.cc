@@ -7,6 +7,8 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "common/util/input_error.h"
@@ -26,15 +28,32 @@ const std::atomic<bool>& install_stop_signals() {
   return stop_requested;
 }
 
-void stop_when_parent_exits(long parent_pid) {
+namespace {
+/// Calls `then` on a thread of its own once `parent_pid` is no longer the parent.
+void when_parent_exits(long parent_pid, void (*then)()) {
   if (parent_pid == 0) return;
-  std::thread([parent_pid] {
+  std::thread([parent_pid, then] {
     while (static_cast<long>(getppid()) == parent_pid) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
     spdlog::warn("the process that started this one ({}) is gone: stopping", parent_pid);
-    stop_requested = true;
+    then();
   }).detach();
+}
+}  // namespace
+
+void stop_when_parent_exits(long parent_pid) {
+  when_parent_exits(parent_pid, [] { stop_requested = true; });
+}
+
+void exit_when_parent_exits(long parent_pid) {
+  when_parent_exits(parent_pid, [] {
+    // No destructors: the search's threads are mid-request, and nothing of it is worth
+    // keeping (the store has every finished evaluation).
+    spdlog::default_logger()->flush();
+    std::fflush(nullptr);
+    std::_Exit(1);
+  });
 }
 
 void setup_logging(const std::string& level) {

@@ -1,5 +1,6 @@
 #pragma once
-// Shared plumbing of the long-running service commands (coordinator, worker).
+// Shared plumbing of the long-running service commands (coordinator, worker, and a hosted
+// `tcopt optimise`).
 
 #include <atomic>
 #include <string>
@@ -16,6 +17,12 @@ const std::atomic<bool>& install_stop_signals();
 /// outlive the command that started them. Checks every 0.2 s on a thread of its own; 0 does
 /// nothing.
 void stop_when_parent_exits(long parent_pid);
+
+/// The same watch for a command without a stop flag (`tcopt optimise` hosted by a
+/// coordinator): once `parent_pid` is no longer this process's parent, the process exits at
+/// once with code 1, so that a SIGKILLed coordinator leaves no orphan search behind (its
+/// restart runs the optimisation again from the store). 0 does nothing.
+void exit_when_parent_exits(long parent_pid);
 
 /// Logs to stderr with spdlog at `level` (trace, debug, info, warn, error, off); throws
 /// InputError naming `--log-level` for anything else.

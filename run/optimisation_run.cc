@@ -6,15 +6,12 @@
 #include <fstream>
 #include <memory>
 #include <ostream>
-#include <set>
 #include <stdexcept>
 #include <thread>
 
 #include "client/service_batch_evaluator.h"
 #include "client/study_progress.h"
-#include "common/case/conditions.h"
 #include "common/util/input_error.h"
-#include "common/util/json_reader.h"
 #include "optimise/conditions_batch_evaluator.h"
 #include "optimise/optimiser.h"
 #include "optimise/optimum_report.h"
@@ -22,87 +19,6 @@
 #include "run/optimisation_outputs.h"
 
 namespace tcopt::cli {
-namespace {
-
-/// The optimisation section, or the defaults (parallel_powell, i_lim 100, QF7) without one.
-coordinator::OptimisationSpec read_optimisation(const nlohmann::json& root) {
-  if (!root.contains("optimisation")) {
-    coordinator::OptimisationSpec spec;
-    spec.objectives.push_back(coordinator::single_value_objective("QF7"));
-    return spec;
-  }
-  JsonReader section(root.at("optimisation"), "optimisation");
-  return coordinator::parse_optimisation_section(section);
-}
-
-/// The conditions' job cases, and the checks of what the optimisation section says of them.
-void prepare_conditions(PreparedOptimisation& p, const std::string& name) {
-  if (p.parsed.conditions.empty()) {
-    if (p.spec.aggregate) {
-      throw InputError("optimisation.aggregate", "is for a case with \"conditions\"");
-    }
-    return;
-  }
-  p.aggregate = p.spec.aggregate.value_or(coordinator::ConditionAggregate::kWeightedSum);
-  nlohmann::json named = p.job_case;
-  if (!named.contains("name")) named["name"] = name;
-  std::set<std::string> condition_names;
-  for (std::size_t i = 0; i < p.parsed.conditions.size(); ++i) {
-    p.condition_jobs.push_back(cases::condition_case(named, i));
-    p.condition_cases.push_back(cases::parse_case(p.condition_jobs.back(), name));
-    condition_names.insert(p.parsed.conditions[i].name);
-  }
-  // Over conditions a limit is on one condition's value ("<condition>/<value>") or on an
-  // aggregated QF; a plain criterion would never be found in a run.
-  for (std::size_t i = 0; i < p.problem.value_limits.size(); ++i) {
-    const std::string& value = p.problem.value_limits[i].value_name;
-    const auto slash = value.find('/');
-    const bool aggregated_qf = slash == std::string::npos && value.rfind("QF", 0) == 0;
-    const bool of_condition =
-        slash != std::string::npos && condition_names.count(value.substr(0, slash)) > 0;
-    if (!aggregated_qf && !of_condition) {
-      throw InputError("optimisation.constraints[" + std::to_string(i) + "].value",
-                       "'" + value +
-                           "' is not a condition's value: in a case with conditions a limit "
-                           "names \"<condition>/<value>\" (e.g. \"" +
-                           p.parsed.conditions.front().name + "/a_max_mps2\") or an aggregated QF");
-    }
-  }
-}
-
-}  // namespace
-
-PreparedOptimisation prepare_optimisation(const nlohmann::json& root, const std::string& name) {
-  if (!root.is_object()) throw InputError("case", "must be a JSON object");
-  PreparedOptimisation p;
-  p.spec = read_optimisation(root);
-  // The jobs carry the case without its optimisation section: the simulation does not
-  // depend on it, so runs with other optimiser settings reuse the same stored results.
-  p.job_case = root;
-  p.job_case.erase("optimisation");
-  p.parsed = cases::parse_case(p.job_case, name);
-  p.transitions =
-      std::make_shared<coordinator::OptimisedTransitions>(p.parsed.route, p.spec.sharing);
-  p.problem = p.transitions->problem(p.spec.objectives);
-  p.problem.value_limits = p.spec.value_limits;
-  if (p.spec.end_angle_tolerance) {
-    for (auto& k : p.transitions->end_angle_constraints(*p.spec.end_angle_tolerance)) {
-      p.problem.coefficient_constraints.push_back(std::move(k));
-    }
-  }
-  if (p.spec.end_offset) {
-    const auto& y = *p.spec.end_offset;
-    for (auto& k :
-         p.transitions->end_offset_constraints(p.parsed.route, y.lower_m, y.upper_m, y.scale_m)) {
-      p.problem.coefficient_constraints.push_back(std::move(k));
-    }
-  }
-  p.problem.validate(p.spec.settings.algorithm);
-  p.spec.settings.validate();
-  prepare_conditions(p, name);
-  return p;
-}
-
 namespace {
 
 /// The service evaluators of one optimisation: one per condition, all on the same service,
@@ -197,6 +113,59 @@ coordinator::StudyProgressOptions progress_options(const PreparedOptimisation& p
   return po;
 }
 
+/// The progress file of OptimisationRunOptions: written to a temporary file beside it and
+/// renamed over it, so that a reader (the coordinator) never sees half a file. A file that
+/// cannot be written costs the run nothing but a warning: the outputs are what counts.
+class ProgressFile {
+ public:
+  ProgressFile(std::filesystem::path path, const PreparedOptimisation& p) : path_(std::move(path)) {
+    state_ = {{"state", "running"},
+              {"evaluations", 0},
+              {"budget", p.spec.settings.max_evaluations},
+              {"objective", p.problem.objectives.front().label()},
+              {"best", nullptr},
+              {"termination", ""},
+              {"message", ""}};
+  }
+
+  void evaluation(std::size_t evaluation, double objective, bool usable) {
+    state_["evaluations"] = evaluation;
+    if (usable && (state_["best"].is_null() || objective < state_["best"].get<double>())) {
+      state_["best"] = objective;
+    }
+    write();
+  }
+
+  void end(const std::string& state, const std::string& termination, const std::string& message) {
+    state_["state"] = state;
+    state_["termination"] = termination;
+    state_["message"] = message;
+    write();
+  }
+
+ private:
+  void write() {
+    if (path_.empty()) return;
+    const std::filesystem::path temporary = path_.string() + ".tmp";
+    std::error_code error;
+    {
+      std::ofstream file(temporary, std::ios::trunc);
+      file << state_.dump() << '\n';
+      if (!file) error = std::make_error_code(std::errc::io_error);
+    }
+    if (!error) std::filesystem::rename(temporary, path_, error);
+    if (error && !warned_) {
+      spdlog::warn("optimise: cannot write the progress file {}: {}", path_.string(),
+                   error.message());
+      warned_ = true;
+    }
+  }
+
+  std::filesystem::path path_;
+  nlohmann::json state_;
+  bool warned_ = false;
+};
+
 }  // namespace
 
 OptimisationSummary run_optimisation(const PreparedOptimisation& p, const ServiceSession& session,
@@ -208,13 +177,16 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
   // The busy fraction counts from here: the embedded service's start is not the run's.
   const auto optimisation_started = std::chrono::steady_clock::now();
   coordinator::StudyProgress progress(progress_options(p, session, o));
+  ProgressFile progress_file(o.progress_file, p);
   coordinator::EvaluationLog log;
   log.set_listener([&](const coordinator::LogEntry& e) {
     spdlog::info("evaluation {}: objective {} ({}{})", e.evaluation, e.objectives.front(),
                  sim::to_string(e.status), e.from_store ? ", from the store" : "");
-    progress.add(static_cast<std::int64_t>(e.evaluation), e.objectives.front(),
-                 !e.failed && e.max_violation <= p.spec.settings.penalty.feasibility_tolerance,
+    const bool usable =
+        !e.failed && e.max_violation <= p.spec.settings.penalty.feasibility_tolerance;
+    progress.add(static_cast<std::int64_t>(e.evaluation), e.objectives.front(), usable,
                  e.coefficients);
+    progress_file.evaluation(e.evaluation, e.objectives.front(), usable);
     if (o.on_evaluation) {
       o.on_evaluation(static_cast<int>(e.evaluation), evaluators.evaluate_seconds());
     }
@@ -223,8 +195,13 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
       << p.problem.objectives.front().label() << ", at most " << p.spec.settings.max_evaluations
       << " evaluation(s) of " << p.parsed.name << " (" << p.transitions->transitions().size()
       << " transition(s), " << to_string(p.transitions->sharing()) << " coefficients)\n";
-  const coordinator::OptimisationResult result =
-      coordinator::optimise(p.problem, p.spec.settings, evaluators.evaluator(), log);
+  coordinator::OptimisationResult result;
+  try {
+    result = coordinator::optimise(p.problem, p.spec.settings, evaluators.evaluator(), log);
+  } catch (const std::exception& e) {
+    progress_file.end("failed", "", e.what());
+    throw;
+  }
   progress.finish();
   const auto optimisation_ended = std::chrono::steady_clock::now();
 
@@ -237,7 +214,15 @@ OptimisationSummary run_optimisation(const PreparedOptimisation& p, const Servic
   record.evaluate_s = evaluators.evaluate_seconds();
   record.worker_slots = evaluators.evaluator().parallelism();
   record.over_conditions = evaluators.over_conditions.get();
-  return write_optimisation_outputs(p, record, o, out);
+  try {
+    OptimisationSummary summary = write_optimisation_outputs(p, record, o, out);
+    // Done only once every output is written: then the directory can be fetched.
+    progress_file.end("done", summary.termination, "");
+    return summary;
+  } catch (const std::exception& e) {
+    progress_file.end("failed", "", e.what());
+    throw;
+  }
 }
 
 }  // namespace tcopt::cli

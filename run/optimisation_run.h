@@ -12,37 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include "client/service_session.h"
-#include "common/case/case.h"
-#include "optimise/condition_aggregate.h"
-#include "optimise/optimised_transitions.h"
-#include "optimise/optimiser_json.h"
-#include "optimise/problem.h"
+#include "optimise/prepared_optimisation.h"
 
 namespace tcopt::cli {
 
 using coordinator::ServiceSession;
 
-/// A case read and checked for optimisation: nothing has been evaluated yet.
-struct PreparedOptimisation {
-  nlohmann::json job_case;  ///< the case without its "optimisation" section (what jobs carry)
-  cases::Case parsed;       ///< job_case parsed
-  coordinator::OptimisationSpec spec;
-  std::shared_ptr<const coordinator::OptimisedTransitions> transitions;
-  coordinator::OptimisationProblem problem;  ///< validated for spec.settings.algorithm
-  /// A case with operating conditions: each condition's job case (cases::condition_case of
-  /// job_case) and that case parsed, in the case's order; empty for a case of one condition.
-  std::vector<nlohmann::json> condition_jobs;
-  std::vector<cases::Case> condition_cases;
-  coordinator::ConditionAggregate aggregate = coordinator::ConditionAggregate::kWeightedSum;
-};
-
-/// Reads the case's "optimisation" section (defaults without one: parallel_powell, i_lim 100, QF7),
-/// finds its polynomial transitions and builds the problem with the switched-on
-/// constraints. `case_content` is self-contained (cases::read_self_contained_case: the vehicle
-/// and track files' content in place), `name` the case's default name. Throws InputError
-/// naming the field.
-PreparedOptimisation prepare_optimisation(const nlohmann::json& case_content,
-                                          const std::string& name);
+using coordinator::prepare_optimisation;
+using coordinator::PreparedOptimisation;
 
 /// Where and how an optimisation runs and what it writes.
 struct OptimisationRunOptions {
@@ -57,6 +34,10 @@ struct OptimisationRunOptions {
   std::function<void(int evaluations, double evaluate_s)> on_evaluation;
   // The priority of each submission (coordinator::ServiceEvaluatorOptions::priority).
   std::function<int()> priority;
+  // When set, the run's progress as JSON (state, evaluations, budget, objective, best,
+  // termination, message), replaced whole after each evaluation and at the end: what the
+  // coordinator's status of a hosted optimisation reads (docs/service.md).
+  std::filesystem::path progress_file;
 };
 
 /// What a finished optimisation reports (also written to DIR/optimum.json).
