@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "common/util/input_error.h"
+#include "coordinator/optimisation_store.h"
 #include "coordinator/sqlite_statement.h"
 #include "proto/case_hash.h"
 #include "proto/codec.h"
@@ -25,8 +26,9 @@ using nlohmann::json;
 
 /// The layout this code reads and writes, kept as meta.schema_version. A layout change that an
 /// older coordinator would misread raises it, so that the older one refuses such a store
-/// instead of writing into it.
-constexpr std::int64_t kSchemaVersion = 1;
+/// instead of writing into it. Version 2: the hosted optimisations (table optimisations,
+/// coordinator/optimisation_store.h), which a version-1 coordinator would leave unrun.
+constexpr std::int64_t kSchemaVersion = 2;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -268,8 +270,12 @@ CampaignStore::CampaignStore(const std::filesystem::path& directory, std::string
       impl_->exec("ALTER TABLE jobs ADD COLUMN bound TEXT NOT NULL DEFAULT ''");
       impl_->exec("ALTER TABLE results ADD COLUMN bound TEXT NOT NULL DEFAULT ''");
     }
-    // A store without a version has the current layout now.
-    Statement(impl_->db, "INSERT OR IGNORE INTO meta(key, value) VALUES ('schema_version', ?1)")
+    // Version 1 to 2: the hosted optimisations' table. A store without a version, or of an
+    // older one (a newer one was refused above), has the current layout now.
+    impl_->exec(optimisations_schema());
+    Statement(impl_->db,
+              "INSERT INTO meta(key, value) VALUES ('schema_version', ?1) "
+              "ON CONFLICT(key) DO UPDATE SET value = excluded.value")
         .bind(1, std::to_string(kSchemaVersion))
         .run();
   });
@@ -281,6 +287,8 @@ CampaignStore::CampaignStore(const std::filesystem::path& directory, std::string
 CampaignStore::~CampaignStore() = default;
 
 const std::string& CampaignStore::model_version() const { return impl_->model_version; }
+
+sqlite3* CampaignStore::connection() { return impl_->db; }
 
 std::string CampaignStore::dispatch_secret() {
   return impl_->transaction([&] {

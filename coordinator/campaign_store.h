@@ -14,6 +14,8 @@
 
 #include "proto/messages.h"
 
+struct sqlite3;
+
 namespace tcopt::coordinator {
 
 /// A job waiting to run, as the scheduler needs it.
@@ -166,6 +168,11 @@ class CampaignStore {
   /// The secret dispatch tokens are made with (64 hex digits), created on first use and kept
   /// in the store, so that a restarted coordinator recognises tokens it issued before.
   std::string dispatch_secret();
+
+  /// The store's SQLite connection, for the tables kept beside the campaigns' (the hosted
+  /// optimisations', OptimisationStore). Used on the loop's thread only, each statement or
+  /// transaction of its own: never inside another's transaction.
+  sqlite3* connection();
 
  private:
   /// status() read from the database.

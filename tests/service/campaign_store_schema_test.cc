@@ -11,7 +11,9 @@
 #include <string>
 
 #include "common/util/child_process.h"
+#include "common/util/input_error.h"
 #include "coordinator/campaign_store.h"
+#include "coordinator/optimisation_store.h"
 #include "proto/case_hash.h"
 #include "proto/codec.h"
 #include "tests/support/run_command.h"
@@ -63,6 +65,12 @@ bool has_bound_column(const std::filesystem::path& dir, const std::string& table
   return !store_rows<std::int64_t>(dir, sql.c_str()).empty();
 }
 
+bool has_table(const std::filesystem::path& dir, const std::string& table) {
+  const std::string sql =
+      "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = '" + table + "'";
+  return !store_rows<std::int64_t>(dir, sql.c_str()).empty();
+}
+
 /// What opening `dir` throws; "" when it opens.
 std::string open_error(const std::filesystem::path& dir) {
   try {
@@ -76,7 +84,7 @@ std::string open_error(const std::filesystem::path& dir) {
 TEST(CampaignStoreSchema, NewStoreIsWrittenWithTheCurrentVersion) {
   const auto dir = test_support::fresh_dir("store_schema_new");
   { CampaignStore store(dir, "m1"); }
-  EXPECT_EQ(schema_version(dir), "1");
+  EXPECT_EQ(schema_version(dir), "2");
 }
 
 TEST(CampaignStoreSchema, StoreOfANewerVersionIsRefusedUntouched) {
@@ -94,7 +102,7 @@ TEST(CampaignStoreSchema, StoreOfANewerVersionIsRefusedUntouched) {
   const std::string path = (dir / "campaign.sqlite").string();
   EXPECT_EQ(open_error(dir), "campaign store " + path +
                                  " has schema version 999, newer than this tcopt supports "
-                                 "(schema version 1): open it with the tcopt that wrote it, or "
+                                 "(schema version 2): open it with the tcopt that wrote it, or "
                                  "a newer one");
   // Nothing was written: not the version, not the jobs.
   EXPECT_EQ(schema_version(dir), "999");
@@ -110,7 +118,7 @@ TEST(CampaignStoreSchema, VersionThatIsNotANumberIsRefused) {
     exec_sql(dir, "UPDATE meta SET value = '" + bad + "' WHERE key = 'schema_version'");
     EXPECT_EQ(open_error(dir), "campaign store " + path + " has schema version '" + bad +
                                    "', which is not a version (this tcopt supports schema "
-                                   "version 1)");
+                                   "version 2)");
   }
 }
 
@@ -133,7 +141,7 @@ TEST(CampaignStoreSchema, CoordinatorOnANewerStoreExitsNonZeroWithTheReason) {
   EXPECT_THAT(output.str(),
               testing::HasSubstr("campaign store " + (store_dir / "campaign.sqlite").string() +
                                  " has schema version 999, newer than this tcopt "
-                                 "supports (schema version 1)"));
+                                 "supports (schema version 2)"));
 }
 
 TEST(CampaignStoreSchema, StoreWithoutAVersionIsGivenTheCurrentOne) {
@@ -144,7 +152,7 @@ TEST(CampaignStoreSchema, StoreWithoutAVersionIsGivenTheCurrentOne) {
     CampaignStore store(dir, "m1");
     EXPECT_EQ(store.results(1, 0)->results.size(), 2u);
   }
-  EXPECT_EQ(schema_version(dir), "1");
+  EXPECT_EQ(schema_version(dir), "2");
 }
 
 // tests/data/campaign-store-before-bounds.sql: the layout before the column 'bound'.
@@ -206,12 +214,71 @@ TEST(CampaignStoreSchema, StoreInTheLayoutBeforeBoundsIsMigratedAndReadsBack) {
   }
   EXPECT_TRUE(has_bound_column(dir, "jobs"));
   EXPECT_TRUE(has_bound_column(dir, "results"));
-  EXPECT_EQ(schema_version(dir), "1");
+  EXPECT_TRUE(has_table(dir, "optimisations")) << "and version 1 to 2, in the same opening";
+  EXPECT_EQ(schema_version(dir), "2");
   EXPECT_EQ(store_rows<std::string>(dir, "SELECT bound FROM jobs WHERE campaign = 1"),
             (Text{{""}, {""}, {""}}));
   // Opened again, migrated already: the same results.
   CampaignStore reopened(dir, "m1");
   EXPECT_EQ(reopened.results(1, 0)->results.size(), 3u);
+}
+
+// Schema version 1 to 2: the hosted optimisations' table, added in the transaction that opens
+// the store; the campaigns read back as they were.
+TEST(CampaignStoreSchema, StoreOfVersionOneGainsTheOptimisationsTable) {
+  const auto dir = test_support::fresh_dir("store_schema_version_one");
+  std::int64_t campaign = 0;
+  {
+    CampaignStore store(dir, "m1");
+    campaign = store.create_campaign(kCase, {{1.0}, {2.0}}).campaign;
+  }
+  // As a version-1 coordinator left it.
+  exec_sql(dir,
+           "DROP TABLE optimisations; UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+  ASSERT_FALSE(has_table(dir, "optimisations"));
+  {
+    CampaignStore store(dir, "m1");
+    EXPECT_EQ(store.status(campaign)->total, 2);
+    EXPECT_EQ(store.queued_jobs().size(), 2u);
+    OptimisationStore optimisations(store);
+    EXPECT_EQ(optimisations.create("q", kCase, 10, "QF7", "").id, 1);
+  }
+  EXPECT_TRUE(has_table(dir, "optimisations"));
+  EXPECT_EQ(schema_version(dir), "2");
+}
+
+// What a coordinator's restart and a client's cancel rely on (coordinator/optimisation_store.h).
+TEST(OptimisationStore, StatesMoveOnlyForwardAndACancelledOneStaysCancelled) {
+  const auto dir = test_support::fresh_dir("optimisation_store_states");
+  CampaignStore campaigns(dir, "m1");
+  OptimisationStore store(campaigns);
+  const auto a = store.create("a", kCase, 10, "QF7", "key-a");
+  EXPECT_TRUE(a.created);
+  const auto again = store.create("a", kCase, 10, "QF7", "key-a");
+  EXPECT_FALSE(again.created);
+  EXPECT_EQ(again.id, a.id);
+  EXPECT_THROW(store.create("b", kCase, 10, "QF7", "key-a"), InputError);
+  const auto b = store.create("b", kCase, 10, "QF7", "");
+  const auto c = store.create("c", kCase, 10, "QF7", "");
+  EXPECT_EQ(store.case_content(b.id), kCase);
+  store.mark_running(a.id);
+  store.mark_running(b.id);
+  store.mark_ended(b.id, "done", 0, "");
+  // A restart queues the one left running; the finished one is not among them.
+  EXPECT_EQ(store.restore("restarted"), (std::vector<std::int64_t>{a.id, c.id}));
+  EXPECT_EQ(store.get(a.id)->state, "queued");
+  EXPECT_EQ(store.get(a.id)->message, "restarted");
+  EXPECT_EQ(store.get(a.id)->starts, 1);
+  EXPECT_EQ(store.get(b.id)->state, "done");
+  EXPECT_EQ(store.get(b.id)->exit_code, 0);
+  // Cancelled while running: its process's end does not change that.
+  store.mark_running(a.id);
+  EXPECT_EQ(store.cancel(a.id), "cancelled");
+  store.mark_ended(a.id, "failed", 143, "killed");
+  EXPECT_EQ(store.get(a.id)->state, "cancelled");
+  EXPECT_EQ(store.cancel(b.id), "done") << "a finished one is not cancelled";
+  EXPECT_EQ(store.cancel(999), std::nullopt);
+  EXPECT_EQ(store.restore(""), (std::vector<std::int64_t>{c.id}));
 }
 
 }  // namespace
