@@ -88,6 +88,10 @@ void register_coordinator_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--prefetch", options->broker.prefetch,
                   "jobs queued on a worker beyond its slots")
       ->capture_default_str();
+  cmd->add_option("--max-hosted-optimisations", options->broker.max_hosted_optimisations,
+                  "optimisations submitted to this coordinator (tcopt optimise --detach) that "
+                  "run at once; the others wait, queued")
+      ->capture_default_str();
   // Hidden: fault injection for the group-commit crash test (tests/service/group_commit_test.cc).
   cmd->add_option("--fault-kill-before-commit", options->broker.fault_kill_before_commit,
                   "test only: SIGKILL itself before committing its N-th group of results")

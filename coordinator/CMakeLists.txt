@@ -9,6 +9,9 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 # dashboard/: the read-only HTTP dashboard (Debian's libcpp-httplib-dev).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_include_directories(tcopt_coordinator PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(tcopt_coordinator PUBLIC tcopt_evaluation tcopt_transport tcopt_proto tcopt_common
+# tcopt_optimise: a hosted optimisation's submission is checked with the parsers of tcopt
+# optimise (optimise/prepared_optimisation.h); its search runs in a child process.
+target_link_libraries(tcopt_coordinator PUBLIC tcopt_optimise tcopt_evaluation tcopt_transport
+  tcopt_proto tcopt_common
   cppzmq SQLite::SQLite3 spdlog::spdlog)
 target_link_libraries(tcopt_coordinator PRIVATE PkgConfig::SODIUM PkgConfig::HTTPLIB)

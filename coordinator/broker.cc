@@ -40,6 +40,10 @@ void BrokerOptions::validate() const {
   if (max_losses < 1 || max_losses > 100) {
     throw InputError("max_losses", std::to_string(max_losses) + " is outside [1, 100]");
   }
+  if (max_hosted_optimisations < 1 || max_hosted_optimisations > 256) {
+    throw InputError("max_hosted_optimisations",
+                     std::to_string(max_hosted_optimisations) + " is outside [1, 256]");
+  }
   if (fault_kill_before_commit < 0) {
     throw InputError("fault_kill_before_commit",
                      std::to_string(fault_kill_before_commit) + " is negative (0: off)");
@@ -168,6 +172,8 @@ void Broker::run(const std::atomic<bool>& stop) {
   b.api_socket.bind(o.api_endpoint);
 
   for (auto& job : b.store.queued_jobs()) b.enqueue(std::move(job), false);
+  b.hosted->restore();
+  const bool resuming = b.hosted->busy();
   spdlog::info(
       "coordinator: workers on {}, clients on {}, store {} (model {}), {} job(s) "
       "queued, CURVE {}",
@@ -184,12 +190,17 @@ void Broker::run(const std::atomic<bool>& stop) {
   // their jobs are adopted rather than sent to another worker as well.
   const auto dispatch_from =
       Clock::now() + (b.queued_ids.empty() ? Clock::duration::zero() : b.liveness_limit());
+  // Resumed optimisations wait as long: a search whose batch width follows the workers
+  // connected (parallel_points 0) then sees as many as before and continues the same search.
+  const auto hosted_from = Clock::now() + (resuming ? b.liveness_limit() : Clock::duration{});
   while (!stop) {
     auto wake_at = b.publisher ? std::min(next_beat, next_snapshot) : next_beat;
     if (!b.accepted.empty())
       wake_at = std::min(wake_at, b.commit_now() ? Clock::now() : b.commit_due());
     if (const auto held_until = b.waiting_requests.next_deadline())
       wake_at = std::min(wake_at, *held_until);
+    if (b.hosted->busy())
+      wake_at = std::min(wake_at, Clock::now() + HostedOptimisations::kPollInterval);
     // Rounded up: a poll that returns before the commit is due would only spin.
     const auto wait = std::chrono::ceil<std::chrono::milliseconds>(
         std::max(Clock::duration::zero(), wake_at - Clock::now()));
@@ -227,6 +238,7 @@ void Broker::run(const std::atomic<bool>& stop) {
     b.answer_waiting();
     const auto now = Clock::now();
     if (now >= dispatch_from) b.dispatch();
+    if (now >= hosted_from) b.hosted->poll();
     if (b.publisher && now >= next_snapshot) {
       b.publish_snapshot();
       next_snapshot = now + snapshot_period;
@@ -242,6 +254,7 @@ void Broker::run(const std::atomic<bool>& stop) {
       next_beat = now + interval;
     }
   }
+  b.hosted->stop();    // they stay running in the store: the next start resumes them
   b.commit_results();  // what was accepted is stored before the process ends
   spdlog::info("coordinator: stopping with {} job(s) queued and {} running", b.queued_ids.size(),
                b.running.size());

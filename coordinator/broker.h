@@ -40,6 +40,9 @@ struct BrokerOptions {
   /// Fault injection for tests (0: off): the process SIGKILLs itself inside its N-th
   /// submission's transaction, after writing the campaign and its jobs, before COMMIT.
   int fault_kill_in_submission = 0;
+  /// Hosted optimisations running at once (docs/service.md, "Hosted optimisations"), in
+  /// [1, 256]; more wait, queued, in the order submitted.
+  int max_hosted_optimisations = 4;
   /// Where the loop publishes snapshots of its state for the dashboard (null: none).
   std::shared_ptr<dashboard::SnapshotBoard> snapshots;
 
@@ -52,7 +55,8 @@ struct BrokerOptions {
 /// one that writes the campaign store. It queues the jobs of submitted campaigns, sends them
 /// to the least-loaded worker with a free slot, records each result in the store before
 /// anyone can ask for it, re-queues the jobs of a lost worker, and answers the client API.
-/// Single-threaded: one poll loop over the worker, client and ZAP sockets.
+/// Single-threaded: one poll loop over the worker, client and ZAP sockets. It also runs the
+/// hosted optimisations, each a child process it starts and polls without waiting.
 class Broker {
  public:
   /// `evaluator` checks submissions and names the model version the store caches on; the

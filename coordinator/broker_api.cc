@@ -146,6 +146,7 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
     }
     return proto::ProgressReply{progress->study};
   }
+  if (auto answer = on_hosted_request(m)) return answer;
   if (auto* cancel = std::get_if<proto::CancelRequest>(&m)) {
     std::set<std::int64_t> running_ids;
     for (const auto& [id, entry] : running) {
@@ -162,6 +163,42 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
   refusals.note("unexpected '" + std::string(proto::type_name(m)) + "' on the client API");
   return proto::Error{std::string(proto::error_code::kUnexpected),
                       "the client API does not accept '" + std::string(proto::type_name(m)) + "'"};
+}
+
+std::optional<proto::Message> Broker::Impl::on_hosted_request(const proto::Message& m) {
+  const auto not_found = [](std::int64_t id) {
+    return proto::Error{std::string(proto::error_code::kNotFound),
+                        "optimisation: " + std::to_string(id) + " does not exist"};
+  };
+  if (const auto* submit = std::get_if<proto::OptimiseSubmit>(&m)) {
+    if (options.keys.enabled) {
+      // Its process would be a client of this coordinator, and a client needs a key of its own
+      // in allowed_clients: not there yet (docs/service.md, "Hosted optimisations").
+      ++counters.refused;
+      return proto::Error{std::string(proto::error_code::kRefused),
+                          "optimise_submit: this coordinator runs with CURVE keys, and hosted "
+                          "optimisations do not have client keys yet; run tcopt optimise --to "
+                          "with your own keys instead"};
+    }
+    try {
+      return hosted->submit(*submit);
+    } catch (const InputError& e) {
+      ++counters.refused;
+      refusals.note(std::string("refused an optimisation: ") + proto::printable(e.what()));
+      // Printable and bounded: within the wire's text limit whatever the case held.
+      return proto::Error{std::string(proto::error_code::kInvalid),
+                          proto::printable(e.what(), 1000)};
+    }
+  }
+  if (const auto* status = std::get_if<proto::OptimisationStatusRequest>(&m)) {
+    if (auto reply = hosted->status(status->optimisation)) return *reply;
+    return not_found(status->optimisation);
+  }
+  if (const auto* cancel = std::get_if<proto::OptimisationCancelRequest>(&m)) {
+    if (auto reply = hosted->cancel(cancel->optimisation)) return *reply;
+    return not_found(cancel->optimisation);
+  }
+  return std::nullopt;
 }
 
 void Broker::Impl::on_api_frames(std::vector<zmq::message_t> frames) {

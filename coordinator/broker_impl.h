@@ -24,6 +24,7 @@
 #include "coordinator/dispatch_tokens.h"
 #include "coordinator/fair_queue.h"
 #include "coordinator/handshake_monitor.h"
+#include "coordinator/hosted_optimisations.h"
 #include "coordinator/job_deadline.h"
 #include "coordinator/latency_record.h"
 #include "coordinator/refusal_log.h"
@@ -147,6 +148,9 @@ struct Broker::Impl {
   int commit_groups = 0;            ///< groups committed (or about to be), for fault injection
   Clock::time_point last_commit{};  ///< when the last group commit started
   int submissions = 0;              ///< submissions written (or about to be), for fault injection
+  /// The optimisations this coordinator runs, each a child process (after `store`: it uses the
+  /// store's connection and ends first).
+  std::optional<HostedOptimisations> hosted;
 
   Impl(BrokerOptions o, std::unique_ptr<evaluation::JobEvaluator> e)
       : options(std::move(o)),
@@ -154,6 +158,11 @@ struct Broker::Impl {
         store(options.store_directory, evaluator->model_version()),
         tokens(store.dispatch_secret()) {
     if (options.snapshots) publisher.emplace(options.snapshots);
+    HostedOptions h;
+    h.max_running = options.max_hosted_optimisations;
+    h.directory = options.store_directory / "optimisations";
+    h.api_endpoint = options.api_endpoint;
+    hosted.emplace(store, *evaluator, h);
   }
 
   dashboard::WorkerView view_of(const WorkerState& w, Clock::time_point now) const;
@@ -272,6 +281,10 @@ struct Broker::Impl {
   /// request to hold open (long poll), described in `*park`, answered by answer_waiting().
   std::optional<proto::Message> on_api_request(const std::string& client, std::string_view text,
                                                ResultWaiters::Waiter* park);
+
+  /// A hosted optimisation's request (optimise_submit, optimisation_status,
+  /// optimisation_cancel) answered; nullopt for any other message.
+  std::optional<proto::Message> on_hosted_request(const proto::Message& m);
 
   void on_api_frames(std::vector<zmq::message_t> frames);
 
