@@ -20,16 +20,31 @@ void register_optimise_command(CLI::App& app, int& exit_code) {
       "DIR/shapes.csv, plots and the simulations of the initial and optimum curves "
       "(DIR/initial/, DIR/optimum/); starts a local coordinator and workers unless --to is "
       "given");
+  auto exit_with_parent = std::make_shared<long>(0);
   cmd->add_option("case", o->case_file, "case file (JSON)")->required();
-  cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_option("--out", o->out, "output directory (required unless --detach)");
+  cmd->add_flag("--detach", o->detach,
+                "with --to: hand the optimisation to that coordinator, print its id and return "
+                "(follow it with tcopt status --optimisation ID, fetch it with tcopt results "
+                "--optimisation ID --out DIR)");
+  cmd->add_option("--progress-file", o->progress_file,
+                  "write the run's progress (state, evaluations, budget, best) to this JSON "
+                  "file after each evaluation, replaced whole each time");
   add_service_options(cmd, o->service, "seconds one batch of evaluations may take");
   cmd->add_flag("!--no-plot", o->plot, "do not draw the figures");
   cmd->add_flag("!--no-record", o->record,
                 "do not simulate the initial and optimum curves into DIR/initial, DIR/optimum");
   cmd->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, off")
       ->capture_default_str();
-  cmd->callback([o, &exit_code] {
+  // Hidden: set by the coordinator for the optimisations it hosts (coordinator/
+  // hosted_optimisations.cc), so that its SIGKILL leaves no orphan search.
+  cmd->add_option("--exit-with-parent", *exit_with_parent,
+                  "exit when the process with this pid is no longer the parent")
+      ->check(CLI::PositiveNumber)
+      ->group("");
+  cmd->callback([o, exit_with_parent, &exit_code] {
     setup_logging(o->log_level);
+    exit_when_parent_exits(*exit_with_parent);
     exit_code = optimise_case(*o, std::cout);
   });
 }

@@ -158,6 +158,21 @@ proto::CancelReply ServiceClient::cancel(std::int64_t campaign) {
   return expect<proto::CancelReply>(request(proto::CancelRequest{campaign}));
 }
 
+proto::OptimiseSubmitReply ServiceClient::optimise_submit(const proto::OptimiseSubmit& r) {
+  if (!r.idempotency_key.empty()) return expect<proto::OptimiseSubmitReply>(request(r));
+  proto::OptimiseSubmit keyed = r;
+  keyed.idempotency_key = new_idempotency_key();
+  return expect<proto::OptimiseSubmitReply>(request(keyed));
+}
+proto::OptimisationStatusReply ServiceClient::optimisation_status(std::int64_t optimisation) {
+  return expect<proto::OptimisationStatusReply>(
+      request(proto::OptimisationStatusRequest{optimisation}));
+}
+proto::OptimisationCancelReply ServiceClient::optimisation_cancel(std::int64_t optimisation) {
+  return expect<proto::OptimisationCancelReply>(
+      request(proto::OptimisationCancelRequest{optimisation}));
+}
+
 std::vector<proto::CampaignResult> ServiceClient::wait_for_results(
     std::int64_t campaign, double timeout_s, double poll_s,
     const std::function<void(std::int64_t, std::int64_t)>& progress,

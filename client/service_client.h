@@ -59,6 +59,13 @@ class ServiceClient {
   HeldResults held_results(std::int64_t campaign, std::int64_t after_seq, double wait_s);
   proto::CancelReply cancel(std::int64_t campaign);
 
+  /// Hands an optimisation to the coordinator to run (docs/service.md, "Hosted
+  /// optimisations"). Without an idempotency key it is given a fresh one, kept across
+  /// retries, so a retried submission never starts a second search.
+  proto::OptimiseSubmitReply optimise_submit(const proto::OptimiseSubmit& request);
+  proto::OptimisationStatusReply optimisation_status(std::int64_t optimisation);
+  proto::OptimisationCancelReply optimisation_cancel(std::int64_t optimisation);
+
   /// How long wait_for_results() and the optimisers' evaluators let the coordinator hold a
   /// results request (long poll): well inside the first attempt's 1 s more.
   static constexpr double kResultsWaitS = 0.5;

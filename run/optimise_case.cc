@@ -3,13 +3,40 @@
 #include <filesystem>
 #include <memory>
 #include <ostream>
+#include "client/optimisation_queries.h"
 #include "common/case/case_file.h"
 #include "common/util/input_error.h"
 #include "run/optimisation_run.h"
 
 namespace tcopt::cli {
 
+namespace {
+
+/// `tcopt optimise --detach`: the coordinator runs it and writes its outputs.
+int detach(const OptimiseOptions& o, std::ostream& out) {
+  if (!o.service.remote()) {
+    throw InputError("--detach",
+                     "needs --to, the coordinator that runs the optimisation (an embedded "
+                     "service would stop with this command)");
+  }
+  if (!o.out.empty()) {
+    throw InputError("--out",
+                     "is the coordinator's with --detach: fetch the outputs with tcopt results "
+                     "--optimisation ID --out DIR");
+  }
+  if (!o.progress_file.empty()) {
+    throw InputError("--progress-file",
+                     "is the coordinator's with --detach: tcopt status --optimisation ID");
+  }
+  if (!o.service.store.empty()) throw InputError("--store", "is not for --detach");
+  if (!o.service.http.empty()) throw InputError("--http", "is not for --detach");
+  return coordinator::submit_optimisation(o.case_file, {o.service.connection, 30.0}, out);
+}
+
+}  // namespace
+
 int optimise_case(const OptimiseOptions& o, std::ostream& out) {
+  if (o.detach) return detach(o, out);
   if (o.out.empty()) throw InputError("--out", "must name the output directory");
   const std::filesystem::path case_path(o.case_file);
   const PreparedOptimisation prepared =
@@ -20,6 +47,7 @@ int optimise_case(const OptimiseOptions& o, std::ostream& out) {
   run.batch_timeout_s = o.service.timeout_s;
   run.plot = o.plot;
   run.record = o.record;
+  run.progress_file = o.progress_file;
   run_optimisation(prepared, session, run, out);
   return 0;
 }

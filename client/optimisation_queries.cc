@@ -1,0 +1,147 @@
+#include "client/optimisation_queries.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "common/case/case_file.h"
+#include "common/util/input_error.h"
+#include "optimise/prepared_optimisation.h"
+#include "proto/codec.h"
+#include "proto/protocol.h"
+
+namespace tcopt::coordinator {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The wire's rule for a name (proto::kMaxOptimisationName characters of [A-Za-z0-9_.-], not
+/// starting with '.') applied to a file's stem: any other character becomes '_'. It is only
+/// the default name of a case that names itself nothing.
+std::string name_from_stem(const std::string& stem) {
+  std::string name;
+  for (char c : stem) {
+    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                         (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+    name += allowed ? c : '_';
+  }
+  while (!name.empty() && name.front() == '.') name.erase(0, 1);
+  if (name.size() > proto::kMaxOptimisationName) name.resize(proto::kMaxOptimisationName);
+  return name.empty() ? "case" : name;
+}
+
+bool ended(const std::string& state) { return state != "queued" && state != "running"; }
+
+/// Whether `dir` here is the directory the coordinator reported: on a shared file system its
+/// progress file says done after as many evaluations as the coordinator's status, and the
+/// outputs are in it. Another machine's path that happens to exist here does not pass.
+bool same_directory(const fs::path& dir, const proto::OptimisationStatusReply& status) {
+  if (!fs::is_regular_file(dir / "steps.csv") || !fs::is_regular_file(dir / "optimum.json")) {
+    return false;
+  }
+  std::ifstream in(dir / "progress.json");
+  const auto progress = nlohmann::json::parse(in, nullptr, false);
+  if (!progress.is_object()) return false;
+  const auto state = progress.find("state");
+  const auto evaluations = progress.find("evaluations");
+  return state != progress.end() && *state == "done" && evaluations != progress.end() &&
+         evaluations->is_number_integer() && evaluations->get<std::int64_t>() == status.evaluations;
+}
+
+/// optimum.json names the directories of its initial and optimum simulations: in the copy,
+/// the copy's own.
+void point_simulations_at(const fs::path& optimum, const fs::path& out) {
+  std::ifstream in(optimum);
+  nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  in.close();
+  if (!report.is_object()) return;
+  for (const char* curve : {"initial", "optimum"}) {
+    auto it = report.find(curve);
+    if (it == report.end() || !it->is_object() || !it->contains("simulation")) continue;
+    (*it)["simulation"] = (out / curve).string();
+  }
+  std::ofstream file(optimum, std::ios::trunc);
+  file << report.dump(2) << '\n';
+  if (!file) throw std::runtime_error("cannot write " + optimum.string());
+}
+
+}  // namespace
+
+int submit_optimisation(const std::string& case_file, const QueryOptions& query,
+                        std::ostream& out) {
+  proto::OptimiseSubmit request;
+  request.case_content = cases::read_self_contained_case(case_file);
+  request.name = name_from_stem(fs::path(case_file).stem().string());
+  // Refused here as `tcopt optimise` would refuse it, before the coordinator sees it.
+  (void)prepare_optimisation(request.case_content, request.name);
+  const auto reply = connect(query.connection, query.request_timeout_s)->optimise_submit(request);
+  out << proto::encode(reply) << '\n';
+  return 0;
+}
+
+int print_optimisation_status(std::int64_t optimisation, const QueryOptions& query,
+                              std::ostream& out) {
+  const auto reply =
+      connect(query.connection, query.request_timeout_s)->optimisation_status(optimisation);
+  out << proto::encode(reply) << '\n';
+  return 0;
+}
+
+int fetch_optimisation_results(const OptimisationResultsOptions& o, std::ostream& out) {
+  if (o.out.empty()) {
+    throw InputError("--out", "must name the directory the optimisation's outputs go to");
+  }
+  require_in_range("--wait-s", o.wait_s, 0.0, 1.0e6);
+  auto client = connect(o.query.connection, o.query.request_timeout_s);
+  auto status = client->optimisation_status(o.optimisation);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(o.wait_s));
+  while (!ended(status.state) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    status = client->optimisation_status(o.optimisation);
+  }
+  if (!ended(status.state)) {
+    out << proto::encode(status) << '\n';
+    return 3;
+  }
+  const std::string id = "optimisation " + std::to_string(o.optimisation);
+  if (status.state != "done") {
+    throw std::runtime_error(id + " is " + status.state +
+                             (status.message.empty() ? "" : " (" + status.message + ")") +
+                             ": it has no outputs to fetch");
+  }
+  const fs::path from = status.directory;
+  if (!same_directory(from, status)) {
+    throw std::runtime_error(
+        id + "'s outputs are in " + status.directory +
+        " on the coordinator's machine, which is not reachable from this machine (no shared "
+        "file system): copy that directory from the coordinator's machine instead");
+  }
+  const fs::path to = o.out;
+  fs::create_directories(to);
+  const std::set<std::string> files = {"steps.csv", "optimum.json", "shapes.csv"};
+  const std::set<std::string> folders = {"initial", "optimum"};
+  int copied = 0;
+  for (const auto& entry : fs::directory_iterator(from)) {
+    const std::string name = entry.path().filename().string();
+    const bool wanted = entry.is_directory()
+                            ? folders.contains(name)
+                            : files.contains(name) || entry.path().extension() == ".png";
+    if (!wanted) continue;
+    fs::copy(entry.path(), to / name,
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    ++copied;
+  }
+  point_simulations_at(to / "optimum.json", to);
+  out << "results: " << id << " (" << status.name << ", " << status.termination << " after "
+      << status.evaluations << " evaluation(s)): copied " << copied << " output(s) from "
+      << from.string() << " into " << to.string() << '\n';
+  return 0;
+}
+
+}  // namespace tcopt::coordinator

@@ -1,0 +1,40 @@
+#pragma once
+// What `tcopt optimise --detach`, `tcopt status --optimisation` and `tcopt results
+// --optimisation` do: hand an optimisation to a running coordinator, ask where it stands, and
+// fetch what it wrote (docs/service.md, "Hosted optimisations").
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include "client/campaign_queries.h"
+
+namespace tcopt::coordinator {
+
+/// Reads the case file as `tcopt optimise` does (its parameter files' content in place, so
+/// that the coordinator needs none of this machine's files), checks it as `tcopt optimise`
+/// would (InputError naming the field, before anything is sent), submits it with a fresh
+/// idempotency key and prints the reply ({"optimisation": ID, "created": true, ...}) as JSON.
+/// Returns the exit code (0).
+int submit_optimisation(const std::string& case_file, const QueryOptions& query, std::ostream& out);
+
+/// Prints the optimisation's status reply as JSON (state, evaluations of the budget, the best
+/// so far, its directory on the coordinator's machine). Returns the exit code (0).
+int print_optimisation_status(std::int64_t optimisation, const QueryOptions& query,
+                              std::ostream& out);
+
+struct OptimisationResultsOptions {
+  std::int64_t optimisation = 0;
+  std::string out;      // directory the outputs are copied into
+  double wait_s = 0.0;  // wait up to this long for the optimisation to end, s
+  QueryOptions query;
+};
+
+/// Copies what `tcopt optimise` writes (steps.csv, optimum.json, shapes.csv, the figures,
+/// initial/ and optimum/) from the optimisation's directory, which must be reachable from this
+/// machine (the coordinator's store on a shared file system), into `options.out`. Returns 0,
+/// or 3 (with its status on `out`) while it is queued or running; throws std::runtime_error
+/// when it failed or was cancelled, or when its directory is not this machine's to read.
+int fetch_optimisation_results(const OptimisationResultsOptions& options, std::ostream& out);
+
+}  // namespace tcopt::coordinator
