@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/service/hosted_optimisation_fixture.h"
+#include "transport/curve_keys.h"
 
 namespace tcopt {
 namespace {
@@ -203,6 +204,21 @@ TEST(HostedOptimisation, AMalformedSubmissionIsRefusedNamingTheField) {
   const auto ok = client->optimise_submit({hosted_case(0.0, 8), "ok", ""});
   EXPECT_EQ(ok.optimisation, 1);
   EXPECT_EQ(follow(*client, ok.optimisation).state, "done");
+}
+
+// Its child would be a client without a key of its own: refused, said so, nothing stored.
+TEST(HostedOptimisation, ACoordinatorWithCurveKeysRefusesItForNow) {
+  ServiceUnderTest svc("hosted_curve");
+  const auto keys = svc.dir() / "keys";
+  ASSERT_EQ(run_tcopt("keys --out " + keys.string()).exit_code, 0);
+  svc.start_coordinator({"--keys", keys.string()});
+  coordinator::ServiceClient client(svc.api_endpoint(), transport::load_client_keys(keys), 10.0);
+  EXPECT_THAT(refusal([&] {
+                client.optimise_submit({hosted_case(0.0, 8), "k", ""});
+              }),
+              HasSubstr("refused: optimise_submit: this coordinator runs with CURVE keys"));
+  EXPECT_THAT(refusal([&] { client.optimisation_status(1); }),
+              HasSubstr("not_found: optimisation: 1 does not exist"));
 }
 
 TEST(HostedOptimisation, ACoordinatorKilledMidSearchResumesItAsTheSameSearch) {
