@@ -122,9 +122,12 @@ TEST(HostedOptimisation, AtMostTheLimitRunAndTheOthersQueue) {
   EXPECT_THAT(waiting.message, HasSubstr("waiting for a slot: 1 of 1 hosted optimisation(s)"));
   EXPECT_EQ(waiting.budget, 6);
   EXPECT_EQ(waiting.starts, 0);
-  // b starts only once a has ended.
-  while (client->optimisation_status(a).state == "running") {
-    EXPECT_EQ(client->optimisation_status(b).state, "queued");
+  // b starts only once a has ended: b asked first, so that a still running after it means a
+  // was running when b answered (states only move forward).
+  for (;;) {
+    const std::string b_state = client->optimisation_status(b).state;
+    if (client->optimisation_status(a).state != "running") break;
+    EXPECT_EQ(b_state, "queued");
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_EQ(follow(*client, a).state, "done");
