@@ -311,7 +311,9 @@ void HostedOptimisations::reap(std::int64_t id, int exit_code) {
   const std::string message = failure_message(directory_of(id) / "optimise.log", exit_code);
   // A cancelled one stays cancelled (mark_ended changes only a running one).
   store_.mark_ended(id, "failed", exit_code, message);
-  spdlog::info("coordinator: optimisation {} ended: {}", id, message);
+  const auto stored = store_.get(id);
+  spdlog::info("coordinator: optimisation {} {}: {}", id,
+               stored && stored->state == "cancelled" ? "(cancelled) stopped" : "failed", message);
 }
 
 void HostedOptimisations::stop() {

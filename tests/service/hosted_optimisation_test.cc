@@ -78,6 +78,8 @@ TEST(HostedOptimisation, SubmittedFollowedAndFetchedEqualsADirectRun) {
   const auto run = run_tcopt("optimise " + case_file + to + " --out " + direct.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   expect_same_search(fetched, direct);
+  // The same jobs, too: the direct run found every one of its evaluations in the store.
+  EXPECT_THAT(csv_column(direct / "steps.csv", "from_store"), testing::Each(testing::Eq("1")));
   EXPECT_EQ(optimum_result(fetched / "optimum.json").at("evaluations"), status.evaluations);
   // optimum.json of the copy names the copy's simulations.
   EXPECT_EQ(read_json_file((fetched / "optimum.json").string())["optimum"]["simulation"],
