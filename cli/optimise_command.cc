@@ -30,6 +30,9 @@ void register_optimise_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--progress-file", o->progress_file,
                   "write the run's progress (state, evaluations, budget, best) to this JSON "
                   "file after each evaluation, replaced whole each time");
+  cmd->add_option("--best-known", o->best_known_file,
+                  "a file of best known optima (tests/data/best-known-optima.json): optimum.json "
+                  "and the result line say how far the result is from the case's");
   add_service_options(cmd, o->service, "seconds one batch of evaluations may take");
   cmd->add_flag("!--no-plot", o->plot, "do not draw the figures");
   cmd->add_flag("!--no-record", o->record,

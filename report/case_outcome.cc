@@ -61,6 +61,13 @@ CaseOutcome read_case_outcome(const std::filesystem::path& run_directory) {
     o.wall_time_s = j.at("wall_time_s").get<double>();
     o.initial = point_from_json(j.at("initial"));
     o.optimum = point_from_json(j.at("optimum"));
+    if (j.contains("best_known")) {
+      const nlohmann::json& b = j.at("best_known");
+      if (b.at("value").is_number()) o.best_known = b.at("value").get<double>();
+      if (b.contains("gap_percent") && b.at("gap_percent").is_number()) {
+        o.best_known_gap_percent = b.at("gap_percent").get<double>();
+      }
+    }
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(optimum_path + ": " + e.what());
   }

@@ -31,6 +31,10 @@ struct CaseOutcome {
   EvaluatedPoint initial;
   EvaluatedPoint optimum;
   std::vector<EvaluatedPoint> steps;  ///< every evaluation in order
+  /// optimum.json's best_known (a run with best known optima): the best known value of the
+  /// case and the run's gap to it in %, each nullopt when not recorded.
+  std::optional<double> best_known;
+  std::optional<double> best_known_gap_percent;
 
   /// 100 (f_initial - f_optimum) / |f_initial|; nullopt when either is unusable or f = 0.
   std::optional<double> improvement_percent() const;

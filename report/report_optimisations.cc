@@ -27,6 +27,7 @@ std::vector<std::string> run_report_optimisations(const std::vector<ReportOptimi
   for (std::size_t k = 0; k < prepared.size(); ++k) {
     cli::ConcurrentOptimisation run{&prepared[k], {}};
     run.run.out_dir = cases[index[k]].directory;
+    if (cases[index[k]].best_known) run.run.best_known = *cases[index[k]].best_known;
     runs.push_back(std::move(run));
   }
   ServiceSession session;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "optimise/best_known.h"
+
 namespace tcopt::coordinator::report {
 
 /// One case the report optimises: its case file (as `tcopt optimise CASE.json` reads it; the
@@ -14,6 +16,8 @@ namespace tcopt::coordinator::report {
 struct ReportOptimisation {
   std::filesystem::path case_file;
   std::filesystem::path directory;
+  /// The plan's best known optima (ReportPlan::best_known), or null.
+  const BestKnownOptima* best_known = nullptr;
 };
 
 /// Runs every optimisation through the service at `api_endpoint`, all at once; each writes

@@ -171,6 +171,10 @@ ReportPlan load_report_plan(const std::string& path) {
       plan.condition_studies.push_back(std::move(t));
     }
   }
+  if (r.has("best_known")) {
+    plan.best_known =
+        read_best_known_optima(resolve_relative(r.string("best_known"), base).string());
+  }
   r.finish();
   return plan;
 }

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "optimise/best_known.h"
+
 namespace tcopt::coordinator::report {
 
 /// A coefficient set published by the seed paper (Sec. 5), with our reading of its terms
@@ -69,6 +71,9 @@ struct ReportPlan {
   /// The condition studies ("condition_studies": {section: case file with at least two
   /// conditions}), in the order of condition_study_sections().
   std::vector<ConditionStudyPlan> condition_studies;
+  /// "best_known": a file of best known optima (optimise/best_known.h, relative to the plan):
+  /// each optimisation's optimum.json and the cases table give the gap to its case's entry.
+  std::optional<BestKnownOptima> best_known;
 
   const PlannedCase& find(const std::string& name, const std::string& field) const;
 };

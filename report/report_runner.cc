@@ -401,7 +401,10 @@ ReportSummary run_report(const ReportOptions& o) {
   // their jobs and serves them in turn. The condition studies' optimisations run with the
   // cases' (they follow them in the list).
   std::vector<ReportOptimisation> optimisations;
-  for (const RunningCase& rc : running) optimisations.push_back({rc.case_file, rc.directory});
+  const BestKnownOptima* best_known = plan.best_known ? &*plan.best_known : nullptr;
+  for (const RunningCase& rc : running) {
+    optimisations.push_back({rc.case_file, rc.directory, best_known});
+  }
   for (const ConditionStudyRun& study : studies) {
     for (const ReportOptimisation& t : study.optimisations()) optimisations.push_back(t);
   }

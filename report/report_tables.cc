@@ -98,17 +98,26 @@ std::string provenance_block(const ReportData& d) {
 std::string cases_table(const ReportData& d) {
   std::string out = header({"seed figure", "case", "order, terms", "tangency at l = L", "objective",
                             "evaluations (i_lim)", "termination", "wall time, s", "initial",
-                            "optimum", "improvement"});
+                            "optimum", "improvement", "best known", "gap"});
   for (std::size_t i = 0; i < d.outcomes.size(); ++i) {
     const PlannedCase& pc = d.plan->cases[i];
     const CaseOutcome& o = d.outcomes[i];
     const auto& shape = polynomial_shape(pc.content);
+    const std::string best_known = o.best_known ? format_value(*o.best_known) : "–";
+    // Above the best known by this much (0: the run found it or a lower value).
+    std::string gap = "–";
+    if (o.best_known_gap_percent) {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "%+.2f %%", *o.best_known_gap_percent);
+      gap = buffer;
+    }
     out += row({figure_of(pc), "`" + pc.name + "`",
                 std::to_string(shape.at("order").get<int>()) + "; " + terms_text(shape),
                 shape.value("tangent_at_end", false) ? "yes (Eq. 8)" : "no", o.objective,
                 std::to_string(o.evaluations) + " (" + std::to_string(o.max_evaluations) + ")",
                 o.termination, format_value(o.wall_time_s, 4), format_value(o.initial.objective),
-                format_value(o.optimum.objective), format_percent(o.improvement_percent())});
+                format_value(o.optimum.objective), format_percent(o.improvement_percent()),
+                best_known, gap});
   }
   return out;
 }

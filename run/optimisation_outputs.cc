@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "alignment/alignment_files.h"
+#include "common/sim/model_version.h"
 #include "optimise/optimum_report.h"
 #include "optimise/shape_table.h"
 #include "run/plot_runner.h"
@@ -193,6 +194,13 @@ OptimisationSummary write_optimisation_outputs(const PreparedOptimisation& p, co
   full_result.best = with_full_coefficients(result.best, transitions);
   for (auto& f : full_result.front) f.coefficients = transitions.full(f.coefficients);
   nlohmann::json report = optimum_report(p, r, full_result);
+  if (o.best_known) {
+    std::optional<double> found;
+    if (!full_result.best.failed) found = full_result.best.objectives.front();
+    report["best_known"] = coordinator::best_known_json(*o.best_known, p.parsed.name,
+                                                        p.problem.objectives.front().label(), found,
+                                                        sim::kModelVersion);
+  }
 
   write_alignments(p, result, dir, out);
   std::vector<PlotRequest> simulation_plots;
@@ -226,6 +234,17 @@ OptimisationSummary write_optimisation_outputs(const PreparedOptimisation& p, co
   }
   if (full_result.initial.failed) {
     out << "\n  the initial curve's run is unusable: " << full_result.initial.message;
+  }
+  if (report.contains("best_known")) {
+    const nlohmann::json& b = report["best_known"];
+    if (b["value"].is_number()) {
+      out << "\n  best known " << b["value"].get<double>();
+      if (b["gap_percent"].is_number()) {
+        out << ", this run " << b["gap_percent"].get<double>() << " % above it";
+      }
+    } else {
+      out << "\n  no best known optimum to compare with: " << b["reason"].get<std::string>();
+    }
   }
   out << "\n  optimum A' =";
   for (double a : full_result.best.coefficients) out << ' ' << a;

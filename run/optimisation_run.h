@@ -6,12 +6,14 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "client/service_session.h"
+#include "optimise/best_known.h"
 #include "optimise/prepared_optimisation.h"
 
 namespace tcopt::cli {
@@ -38,6 +40,9 @@ struct OptimisationRunOptions {
   // termination, message), replaced whole after each evaluation and at the end: what the
   // coordinator's status of a hosted optimisation reads (docs/service.md).
   std::filesystem::path progress_file;
+  // When set, optimum.json's "best_known" says how far the result is from the best known
+  // optimum of the case (optimise/best_known.h), and so does the result line.
+  std::optional<coordinator::BestKnownOptima> best_known;
 };
 
 /// What a finished optimisation reports (also written to DIR/optimum.json).

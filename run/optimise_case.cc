@@ -30,6 +30,7 @@ int detach(const OptimiseOptions& o, std::ostream& out) {
   }
   if (!o.service.store.empty()) throw InputError("--store", "is not for --detach");
   if (!o.service.http.empty()) throw InputError("--http", "is not for --detach");
+  if (!o.best_known_file.empty()) throw InputError("--best-known", "is not for --detach");
   return coordinator::submit_optimisation(o.case_file, {o.service.connection, 30.0}, out);
 }
 
@@ -38,6 +39,10 @@ int detach(const OptimiseOptions& o, std::ostream& out) {
 int optimise_case(const OptimiseOptions& o, std::ostream& out) {
   if (o.detach) return detach(o, out);
   if (o.out.empty()) throw InputError("--out", "must name the output directory");
+  // Read first: a bad file must not cost the run.
+  std::optional<coordinator::BestKnownOptima> best_known;
+  if (!o.best_known_file.empty())
+    best_known = coordinator::read_best_known_optima(o.best_known_file);
   const std::filesystem::path case_path(o.case_file);
   const PreparedOptimisation prepared =
       prepare_optimisation(cases::read_self_contained_case(o.case_file), case_path.stem().string());
@@ -48,6 +53,7 @@ int optimise_case(const OptimiseOptions& o, std::ostream& out) {
   run.plot = o.plot;
   run.record = o.record;
   run.progress_file = o.progress_file;
+  run.best_known = std::move(best_known);
   run_optimisation(prepared, session, run, out);
   return 0;
 }

@@ -20,6 +20,9 @@ struct OptimiseOptions {
   // (docs/service.md, "Hosted optimisations"); needs --to, takes no --out.
   bool detach = false;
   std::string progress_file;  // the run's progress as JSON (OptimisationRunOptions)
+  // A file of best known optima (tests/data/best-known-optima.json): optimum.json says how far
+  // the result is from the case's (OptimisationRunOptions::best_known).
+  std::string best_known_file;
 };
 
 /// Optimises the case through the service of `o.service` (an embedded one unless --to) and

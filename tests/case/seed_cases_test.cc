@@ -63,11 +63,13 @@ TEST_P(SeedCase, ParsesWithTheTermsAndTangencyItsNameSays) {
   EXPECT_NEAR(curve.sample(0.0).curvature.d1, 0.0, 1e-12);
   EXPECT_NEAR(curve.sample(1.0).curvature.d1, 0.0, 1e-12);
 
-  // The optimisation section: the seed's objective and i_lim = 100.
+  // The optimisation section: the seed's objective, tcopt's default method (no "algorithm")
+  // with i_lim = 300, the budget issue 28 sets for the seed cases (the seed's Powell with
+  // i_lim = 100 stops early in this model).
   const nlohmann::json root = read_json_file(path);
   EXPECT_EQ(root.at("optimisation").at("objective").get<std::string>(), e.objective);
-  EXPECT_EQ(root.at("optimisation").at("optimiser").at("max_evaluations").get<int>(), 100);
-  EXPECT_EQ(root.at("optimisation").at("optimiser").at("algorithm").get<std::string>(), "powell");
+  EXPECT_EQ(root.at("optimisation").at("optimiser").at("max_evaluations").get<int>(), 300);
+  EXPECT_FALSE(root.at("optimisation").at("optimiser").contains("algorithm"));
 }
 
 INSTANTIATE_TEST_SUITE_P(
