@@ -22,6 +22,7 @@
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
 #include "evaluation/job_evaluator.h"
+#include "proto/case_hash.h"
 #include "report/condition_study_run.h"
 #include "report/reference_runs.h"
 #include "report/report_optimisations.h"
@@ -305,6 +306,18 @@ void queue_dynamics_figures(const ReportPlan& plan, std::size_t dynamics_index,
   data.figures["accelerations"] = "figures/fig9-accelerations.png";
 }
 
+/// Each case's hash (proto::case_hash of its self-contained content, the optimisation section
+/// included), so that a test can tell whether docs/results.md is still of the cases in the tree.
+std::string case_hashes(const ReportPlan& plan) {
+  std::string out;
+  const auto add = [&](const std::string& name, const nlohmann::json& content) {
+    out += (out.empty() ? "" : ", ") + ("`" + name + "` ") + proto::case_hash(content);
+  };
+  for (const PlannedCase& pc : plan.cases) add(pc.name, pc.content);
+  for (const ConditionStudyPlan& study : plan.condition_studies) add(study.name, study.content);
+  return out;
+}
+
 /// Where the numbers come from, as the report's first table shows it.
 std::vector<std::pair<std::string, std::string>> provenance(
     const ReportOptions& o, const ReportPlan& plan, const std::string& generated,
@@ -327,6 +340,7 @@ std::vector<std::pair<std::string, std::string>> provenance(
                           std::to_string(o.threads_per_worker) + " thread(s); the " +
                           std::to_string(plan.cases.size()) +
                           " optimisation(s) ran side by side, sharing the workers"},
+          {"case hashes", case_hashes(plan)},
           {"wall time", format_value(wall_time_s, 4) + " s in all; reference curves " +
                             format_value(references_s, 3) +
                             " s (simulated one after another in the report process while the "
