@@ -185,10 +185,10 @@ def main():
         starts = local_minima(values, args.polish)
         best = None
         polishes = []
-        for key in starts:
-            value, coefficients, result = polish(args.tcopt, case_path, case, points[key], objective,
+        for cell in starts:
+            value, coefficients, result = polish(args.tcopt, case_path, case, points[cell], objective,
                                                  args.store)
-            polishes.append({"start": points[key], "start_value": values[key], "value": value,
+            polishes.append({"start": points[cell], "start_value": values[cell], "value": value,
                              "evaluations": result["evaluations"],
                              "termination": result["termination"]})
             if best is None or value < best[0]:
