@@ -4,16 +4,61 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/util/csv_writer.h"
+#include "optimise/weighted_risk.h"
+
 namespace tcopt::coordinator {
 
 std::optional<ConditionAggregate> condition_aggregate_from_name(const std::string& name) {
   if (name == "weighted_sum") return ConditionAggregate::kWeightedSum;
   if (name == "max") return ConditionAggregate::kMax;
+  if (name == "quantile") return ConditionAggregate::kQuantile;
+  if (name == "cvar") return ConditionAggregate::kCvar;
   return std::nullopt;
 }
 
 std::string_view to_string(ConditionAggregate aggregate) {
-  return aggregate == ConditionAggregate::kMax ? "max" : "weighted_sum";
+  switch (aggregate) {
+    case ConditionAggregate::kWeightedSum:
+      return "weighted_sum";
+    case ConditionAggregate::kMax:
+      return "max";
+    case ConditionAggregate::kQuantile:
+      return "quantile";
+    case ConditionAggregate::kCvar:
+      return "cvar";
+  }
+  return "weighted_sum";
+}
+
+bool has_level(ConditionAggregate aggregate) {
+  return aggregate == ConditionAggregate::kQuantile || aggregate == ConditionAggregate::kCvar;
+}
+
+std::string describe(const AggregateRule& rule) {
+  std::string text(to_string(rule.kind));
+  if (has_level(rule.kind)) text += " at " + format_number(rule.level);
+  return text;
+}
+
+double aggregate_values(const std::vector<ConditionWeight>& conditions, const AggregateRule& rule,
+                        const std::vector<double>& q) {
+  std::vector<double> weights;
+  for (const ConditionWeight& c : conditions) weights.push_back(c.weight);
+  switch (rule.kind) {
+    case ConditionAggregate::kWeightedSum: {
+      double sum = 0.0;
+      for (std::size_t c = 0; c < q.size(); ++c) sum += weights.at(c) * q[c];
+      return sum / total_weight(weights);
+    }
+    case ConditionAggregate::kMax:
+      return *std::max_element(q.begin(), q.end());
+    case ConditionAggregate::kQuantile:
+      return weighted_lower_quantile(q, weights, rule.level);
+    case ConditionAggregate::kCvar:
+      return weighted_cvar(q, weights, rule.level);
+  }
+  throw std::invalid_argument("aggregate_values: unknown aggregate");
 }
 
 std::string condition_value_name(const std::string& condition, const std::string& value) {
@@ -21,7 +66,7 @@ std::string condition_value_name(const std::string& condition, const std::string
 }
 
 Evaluation combine_conditions(const std::vector<ConditionWeight>& conditions,
-                              ConditionAggregate aggregate,
+                              const AggregateRule& aggregate,
                               const std::vector<std::map<std::string, double>>& references,
                               const std::vector<Evaluation>& runs) {
   if (conditions.empty() || runs.size() != conditions.size() ||
@@ -54,27 +99,22 @@ Evaluation combine_conditions(const std::vector<ConditionWeight>& conditions,
                     (run.message.empty() ? "" : ": " + run.message);
     }
   }
-  // Stopped runs' QFs are lower bounds of the full runs', and so is their aggregate.
+  // Stopped runs' QFs are lower bounds of the full runs', and so is their aggregate: every
+  // aggregate is non-decreasing in each condition's value.
   if (out.status != sim::RunStatus::kOk && out.status != sim::RunStatus::kBounded) return out;
-  double weight_sum = 0.0;
-  for (const ConditionWeight& c : conditions) weight_sum += c.weight;
   for (const auto& [name, first_value] : runs.front().values) {
     if (name.rfind("QF", 0) != 0) continue;
-    double sum = 0.0;
-    double worst = -INFINITY;
-    bool usable = true;
-    for (std::size_t c = 0; c < runs.size() && usable; ++c) {
+    std::vector<double> q;
+    for (std::size_t c = 0; c < runs.size(); ++c) {
       const auto v = runs[c].values.find(name);
       const auto r = references[c].find(name);
-      usable = v != runs[c].values.end() && r != references[c].end() && std::isfinite(v->second) &&
-               std::isfinite(r->second) && r->second > 0.0;
-      if (!usable) break;
-      const double q = v->second / r->second;
-      sum += conditions[c].weight * q;
-      worst = std::max(worst, q);
+      if (v == runs[c].values.end() || r == references[c].end() || !std::isfinite(v->second) ||
+          !std::isfinite(r->second) || !(r->second > 0.0))
+        break;
+      q.push_back(v->second / r->second);
     }
-    if (!usable) continue;
-    out.values[name] = aggregate == ConditionAggregate::kMax ? worst : sum / weight_sum;
+    if (q.size() != runs.size()) continue;
+    out.values[name] = aggregate_values(conditions, aggregate, q);
   }
   return out;
 }

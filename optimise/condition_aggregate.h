@@ -17,9 +17,21 @@ namespace tcopt::coordinator {
 enum class ConditionAggregate {
   kWeightedSum,  ///< sum_c w_c q_c / sum_c w_c: the initial curve scores 1
   kMax,          ///< max_c q_c, the worst-served train (weights not used)
+  kQuantile,     ///< the weighted lower quantile at the level (weighted_lower_quantile)
+  kCvar,         ///< the conditional value at risk at the level (weighted_cvar)
 };
 std::optional<ConditionAggregate> condition_aggregate_from_name(const std::string& name);
 std::string_view to_string(ConditionAggregate aggregate);
+/// Whether the aggregate takes a level (quantile and cvar do).
+bool has_level(ConditionAggregate aggregate);
+
+/// An aggregate with its level: the case's "aggregate" and "aggregate_level".
+struct AggregateRule {
+  ConditionAggregate kind = ConditionAggregate::kWeightedSum;
+  double level = 0.0;  ///< p or alpha in (0, 1) for quantile and cvar; 0 for the others
+};
+/// "weighted_sum", "max", "quantile at 0.9", "cvar at 0.9": for reports.
+std::string describe(const AggregateRule& rule);
 
 /// A condition as the aggregation sees it.
 struct ConditionWeight {
@@ -29,6 +41,10 @@ struct ConditionWeight {
 
 /// "<condition>/<value>", the name of a condition's value in steps.csv and in constraints.
 std::string condition_value_name(const std::string& condition, const std::string& value);
+
+/// The aggregate of normalised values `q`, one per condition in `conditions`' order.
+double aggregate_values(const std::vector<ConditionWeight>& conditions, const AggregateRule& rule,
+                        const std::vector<double>& q);
 
 /// Combines the runs of one candidate, one per condition in `conditions`' order (same
 /// coefficients). The result holds every condition's values as "<condition>/<value>" and,
@@ -40,7 +56,7 @@ std::string condition_value_name(const std::string& condition, const std::string
 /// condition; a failed candidate has no aggregates. from_store when every run was;
 /// evaluate_s the sum. Throws std::invalid_argument when the sizes differ.
 Evaluation combine_conditions(const std::vector<ConditionWeight>& conditions,
-                              ConditionAggregate aggregate,
+                              const AggregateRule& aggregate,
                               const std::vector<std::map<std::string, double>>& references,
                               const std::vector<Evaluation>& runs);
 

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "optimise/aggregate_bound.h"
+
 namespace tcopt::coordinator {
 
 ConditionsBatchEvaluator::ConditionsBatchEvaluator(std::vector<ConditionWeight> conditions,
-                                                   ConditionAggregate aggregate,
+                                                   AggregateRule aggregate,
                                                    std::vector<BatchEvaluator*> evaluators,
                                                    std::vector<double> initial)
     : conditions_(std::move(conditions)),
@@ -56,12 +58,9 @@ std::optional<ValueBound> ConditionsBatchEvaluator::condition_bound(const ValueB
   const auto it = reference.find(bound.value);
   if (it == reference.end() || !std::isfinite(it->second) || !(it->second > 0.0))
     return std::nullopt;
-  double above = bound.above * it->second;
-  if (aggregate_ == ConditionAggregate::kWeightedSum) {
-    double weight_sum = 0.0;
-    for (const ConditionWeight& w : conditions_) weight_sum += w.weight;
-    above = above * weight_sum / conditions_[c].weight;
-  }
+  const std::optional<double> scale = condition_bound_scale(conditions_, aggregate_, c);
+  if (!scale) return std::nullopt;
+  const double above = bound.above * it->second * *scale;
   if (!std::isfinite(above)) return std::nullopt;
   return ValueBound{bound.value, above};
 }

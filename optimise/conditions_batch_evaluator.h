@@ -24,7 +24,7 @@ class ConditionsBatchEvaluator : public BatchEvaluator {
  public:
   /// One evaluator per condition, in `conditions`' order; they must outlive this object.
   /// `initial` is the optimiser's starting point (the initial curve).
-  ConditionsBatchEvaluator(std::vector<ConditionWeight> conditions, ConditionAggregate aggregate,
+  ConditionsBatchEvaluator(std::vector<ConditionWeight> conditions, AggregateRule aggregate,
                            std::vector<BatchEvaluator*> evaluators, std::vector<double> initial);
 
   std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& batch) override;
@@ -51,15 +51,15 @@ class ConditionsBatchEvaluator : public BatchEvaluator {
   /// The bound condition `c`'s run of a candidate gets for the aggregate bound `bound`: its
   /// QF above `above` puts the aggregate above bound.above whatever the other conditions
   /// give, since every QF is non-negative (the integral of a non-negative integrand) and so
-  /// is each normalised q. Weighted sum: above = bound.above * sum_k w_k / w_c * reference_c;
-  /// max: above = bound.above * reference_c. nullopt when the reference is not finite and
-  /// positive (the aggregate is then not formed) or the result is not finite. Evaluates the
-  /// references on first use.
+  /// is each normalised q: above = bound.above * condition_bound_scale() * reference_c.
+  /// nullopt when the reference is not finite and positive (the aggregate is then not formed),
+  /// when the condition alone cannot pass the aggregate's bound (a quantile's), or when the
+  /// result is not finite. Evaluates the references on first use.
   std::optional<ValueBound> condition_bound(const ValueBound& bound, std::size_t c);
 
  private:
   std::vector<ConditionWeight> conditions_;
-  ConditionAggregate aggregate_;
+  AggregateRule aggregate_;
   std::vector<BatchEvaluator*> evaluators_;
   std::vector<double> initial_;
   std::vector<std::map<std::string, double>> references_;

@@ -123,6 +123,43 @@ std::vector<ValueLimit> parse_value_limits(const nlohmann::json& value, const st
   return limits;
 }
 
+std::optional<AggregateRule> parse_condition_aggregate(JsonReader& r) {
+  if (!r.has("aggregate") && !r.has("aggregate_level")) return std::nullopt;
+  AggregateRule rule;
+  if (r.has("aggregate")) {
+    const std::string name = r.string("aggregate");
+    const auto kind = condition_aggregate_from_name(name);
+    if (!kind) {
+      throw InputError(
+          r.field("aggregate"),
+          "must be \"weighted_sum\", \"max\", \"quantile\" or \"cvar\", got '" + name + "'");
+    }
+    rule.kind = *kind;
+  }
+  const std::string kind_name(to_string(rule.kind));
+  if (!has_level(rule.kind)) {
+    if (r.has("aggregate_level")) {
+      throw InputError(r.field("aggregate_level"),
+                       "is for \"aggregate\": \"quantile\" or \"cvar\" only, not " + kind_name +
+                           (r.has("aggregate") ? "" : " (the default)"));
+    }
+    return rule;
+  }
+  if (!r.has("aggregate_level")) {
+    throw InputError(r.field("aggregate_level"),
+                     "is required for \"" + kind_name + "\": a number in (0, 1), e.g. 0.9");
+  }
+  rule.level = r.number("aggregate_level");
+  // At 0 the cvar is the weighted sum and the quantile the best-served condition, at 1 both
+  // are the max: weighted_sum and max say so by name, and the minimum is no robust objective.
+  if (!(rule.level > 0.0 && rule.level < 1.0)) {
+    throw InputError(r.field("aggregate_level"), "must be in (0, 1) (both ends excluded) for \"" +
+                                                     kind_name + "\", got " +
+                                                     format_number(rule.level));
+  }
+  return rule;
+}
+
 OptimisationSpec parse_optimisation_section(JsonReader& r) {
   OptimisationSpec spec;
   if (r.has("optimiser")) {
@@ -196,14 +233,7 @@ OptimisationSpec parse_optimisation_section(JsonReader& r) {
                        "must be \"shared\" or \"separate\", got '" + sharing + "'");
     }
   }
-  if (r.has("aggregate")) {
-    const std::string name = r.string("aggregate");
-    spec.aggregate = condition_aggregate_from_name(name);
-    if (!spec.aggregate) {
-      throw InputError(r.field("aggregate"),
-                       "must be \"weighted_sum\" or \"max\", got '" + name + "'");
-    }
-  }
+  spec.aggregate = parse_condition_aggregate(r);
   r.finish();
   return spec;
 }

@@ -44,7 +44,9 @@ std::vector<ValueLimit> parse_value_limits(const nlohmann::json& value, const st
 ///    "end_angle_as_clothoid": 1e-3,      (optional: tolerance of that geometric constraint)
 ///    "y_end_m": {"lower": 0.5, "upper": 0.8, "scale": 0.01},   (optional: bounds on y(L))
 ///    "coefficient_sharing": "shared",    (or "separate": each transition its own A'_i)
-///    "aggregate": "weighted_sum",        (or "max"; a case with "conditions" only)
+///    "aggregate": "weighted_sum",        (or "max", "quantile", "cvar"; a case with
+///                                         "conditions" only)
+///    "aggregate_level": 0.9,             (quantile and cvar only: p or alpha in (0, 1))
 ///    "optimiser": {...}}
 struct OptimisationSpec {
   OptimiserSettings settings;
@@ -63,10 +65,15 @@ struct OptimisationSpec {
   std::optional<EndOffsetLimit> end_offset;
   /// Whether the route's polynomial transitions share one coefficient vector.
   CoefficientSharing sharing = CoefficientSharing::kShared;
-  /// How a case's operating conditions make one value per QF ("aggregate"; only for a case
-  /// with "conditions", where it defaults to weighted_sum).
-  std::optional<ConditionAggregate> aggregate;
+  /// How a case's operating conditions make one value per QF ("aggregate" and
+  /// "aggregate_level"; only for a case with "conditions", where it defaults to weighted_sum).
+  std::optional<AggregateRule> aggregate;
 };
+
+/// Reads "aggregate" and "aggregate_level" of an optimisation section; nullopt when neither is
+/// given. quantile and cvar need a level in (0, 1), the others refuse one. Throws InputError
+/// naming the field and what it allows.
+std::optional<AggregateRule> parse_condition_aggregate(JsonReader& section);
 
 /// Reads and validates the section (fields named by the reader's path); unknown keys are
 /// rejected. The objective count must suit the algorithm.

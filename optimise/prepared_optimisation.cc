@@ -28,7 +28,7 @@ void prepare_conditions(PreparedOptimisation& p, const std::string& name) {
     }
     return;
   }
-  p.aggregate = p.spec.aggregate.value_or(ConditionAggregate::kWeightedSum);
+  p.aggregate = p.spec.aggregate.value_or(AggregateRule{});
   nlohmann::json named = p.job_case;
   if (!named.contains("name")) named["name"] = name;
   std::set<std::string> condition_names;

@@ -28,7 +28,7 @@ struct PreparedOptimisation {
   /// job_case) and that case parsed, in the case's order; empty for a case of one condition.
   std::vector<nlohmann::json> condition_jobs;
   std::vector<cases::Case> condition_cases;
-  ConditionAggregate aggregate = ConditionAggregate::kWeightedSum;
+  AggregateRule aggregate;  ///< weighted_sum unless the section says otherwise
 };
 
 /// Reads the case's "optimisation" section (defaults without one: parallel_powell, i_lim 100,

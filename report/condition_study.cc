@@ -39,6 +39,7 @@ std::vector<ConditionStudyCase> condition_study_cases(const ConditionStudyPlan& 
     nlohmann::json alone = cases::condition_case(mix, i);
     nlohmann::json optimisation = mix.at("optimisation");
     optimisation.erase("aggregate");
+    optimisation.erase("aggregate_level");
     if (optimisation.contains("constraints")) {
       optimisation["constraints"] = constraints_for(optimisation["constraints"], names[i]);
       if (optimisation["constraints"].empty()) optimisation.erase("constraints");
@@ -125,8 +126,8 @@ std::string condition_study_markdown(const CrossTable& t, const std::string& mix
     md += (c ? "; " : "") + std::string("`") + k.name + "` at " + format_value(k.speed, 4) +
           " m/s, weight " + format_value(k.weight, 3);
   }
-  md += ". Aggregate: " + std::string(to_string(t.aggregate)) + " of each condition's " +
-        t.value_name + " over its value for the initial curve.\n\n";
+  md += ". Aggregate: " + describe(t.aggregate) + " of each condition's " + t.value_name +
+        " over its value for the initial curve.\n\n";
   md += "| curve |";
   for (const auto& k : t.conditions) md += " " + t.value_name + " " + k.name + " |";
   for (const auto& k : t.conditions) md += " " + k.name + " / initial |";

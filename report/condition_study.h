@@ -42,7 +42,7 @@ struct CrossRow {
 /// The cross table: rows are curves (the initial one first), columns the conditions.
 struct CrossTable {
   std::string value_name;  ///< e.g. "QF7"
-  ConditionAggregate aggregate = ConditionAggregate::kWeightedSum;
+  AggregateRule aggregate;
   std::vector<cases::OperatingCondition> conditions;
   std::vector<CrossRow> rows;
 

@@ -4,6 +4,8 @@
 
 #include "common/case/case.h"
 #include "common/util/csv_writer.h"
+#include "common/util/json_reader.h"
+#include "optimise/optimiser_json.h"
 #include "report/case_outcome.h"
 #include "report/report_simulation.h"
 
@@ -58,9 +60,8 @@ std::string ConditionStudyRun::finish(const std::vector<std::string>& errors, Fi
   table.value_name = objective.is_string()
                          ? objective.get<std::string>()
                          : objective.at("terms").at(0).at("value").get<std::string>();
-  table.aggregate = condition_aggregate_from_name(
-                        plan_.content.at("optimisation").value("aggregate", "weighted_sum"))
-                        .value_or(ConditionAggregate::kWeightedSum);
+  JsonReader section(plan_.content.at("optimisation"), "optimisation");
+  table.aggregate = parse_condition_aggregate(section).value_or(AggregateRule{});
   struct Curve {
     std::string label;
     std::vector<double> coefficients;

@@ -71,8 +71,17 @@ nlohmann::json optimum_report(const PreparedOptimisation& p, const RunRecord& r,
                             {"initial_values", references[c]}});
     }
     report["conditions"] = conditions;
-    report["aggregate"] = std::string(coordinator::to_string(p.aggregate));
+    report["aggregate"] = std::string(coordinator::to_string(p.aggregate.kind));
+    if (coordinator::has_level(p.aggregate.kind)) report["aggregate_level"] = p.aggregate.level;
   }
+  // Stated for every case, since a reader comparing candidates needs to know their differences
+  // are not sampling noise (docs/optimiser.md, "Operating conditions").
+  report["common_random_numbers"] = true;
+  report["common_random_numbers_reason"] =
+      "every candidate is simulated on the same track: each condition's irregularities (a "
+      "synthetic realisation, fixed by its seed and the route's length, which the candidates "
+      "share, or a measured file) are part of the case and the simulation is deterministic, so "
+      "differences between candidates are the curves', not the realisations' noise";
   return report;
 }
 

@@ -172,7 +172,18 @@ TEST(BoundedEvaluations, OverConditionsStoppedAndFullRunsGiveTheSameSearch) {
     return std::map<std::string, double>{{"QF7", 1.0 + rosenbrock({x[0] - 0.2, x[1]}).at("f")}};
   };
   const std::vector<ConditionWeight> conditions = {{"fast", 0.5}, {"slow", 0.3}};
-  for (auto mode : {ConditionAggregate::kWeightedSum, ConditionAggregate::kMax}) {
+  // Shares 0.625 and 0.375: the median is bounded through the fast train's jobs only (the slow
+  // train's share does not reach 1 - 0.5), the cvar through both.
+  struct Mode {
+    AggregateRule rule;
+    bool slow_bounded;
+  };
+  for (const Mode& m :
+       {Mode{{ConditionAggregate::kWeightedSum}, true}, Mode{{ConditionAggregate::kMax}, true},
+        Mode{{ConditionAggregate::kCvar, 0.5}, true},
+        Mode{{ConditionAggregate::kQuantile, 0.5}, false}}) {
+    SCOPED_TRACE(describe(m.rule));
+    const AggregateRule& mode = m.rule;
     StoppingEvaluator stopping_fast(rosenbrock_as_qf7), stopping_slow(slow_values);
     FullEvaluator full_fast(rosenbrock_as_qf7), full_slow(slow_values);
     const std::vector<double> start = qf7_rosenbrock().initial;
@@ -182,7 +193,7 @@ TEST(BoundedEvaluations, OverConditionsStoppedAndFullRunsGiveTheSameSearch) {
     const OptimisationResult a = optimise(qf7_rosenbrock(), settings(2), stopping, stopping_log);
     const OptimisationResult b = optimise(qf7_rosenbrock(), settings(2), full, full_log);
     EXPECT_GT(stopping_fast.stopped + stopping_slow.stopped, 10);
-    EXPECT_FALSE(stopping_slow.bounds.empty());
+    EXPECT_EQ(stopping_slow.bounds.empty(), !m.slow_bounded);
     EXPECT_EQ(stopping_fast.points, full_fast.points);
     EXPECT_EQ(stopping_slow.points, full_slow.points);
     EXPECT_EQ(a.best.coefficients, b.best.coefficients);

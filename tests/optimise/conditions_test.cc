@@ -28,7 +28,7 @@ TEST(ConditionAggregate, WeightedSumAndMaxOfNormalisedQfs) {
   const std::vector<Evaluation> runs = {run({{"QF7", 0.03}, {"QF2", 1.0}, {"a_mps2", 1.2}}),
                                         run({{"QF7", 0.012}, {"QF2", 6.0}, {"a_mps2", -0.2}})};
   const Evaluation sum =
-      combine_conditions(kTwo, ConditionAggregate::kWeightedSum, references, runs);
+      combine_conditions(kTwo, {ConditionAggregate::kWeightedSum}, references, runs);
   ASSERT_EQ(sum.status, sim::RunStatus::kOk);
   // q = 0.03/0.04 = 0.75 and 0.012/0.01 = 1.2: (0.5*0.75 + 0.3*1.2) / 0.8 = 0.91875.
   EXPECT_NEAR(sum.values.at("QF7"), 0.91875, 1e-15);
@@ -41,7 +41,7 @@ TEST(ConditionAggregate, WeightedSumAndMaxOfNormalisedQfs) {
   EXPECT_EQ(sum.values.count("a_mps2"), 0u);
   EXPECT_EQ(sum.coefficients, runs[0].coefficients);
 
-  const Evaluation worst = combine_conditions(kTwo, ConditionAggregate::kMax, references, runs);
+  const Evaluation worst = combine_conditions(kTwo, {ConditionAggregate::kMax}, references, runs);
   EXPECT_NEAR(worst.values.at("QF7"), 1.2, 1e-15);
   EXPECT_NEAR(worst.values.at("QF2"), 1.5, 1e-15);
 }
@@ -49,7 +49,8 @@ TEST(ConditionAggregate, WeightedSumAndMaxOfNormalisedQfs) {
 TEST(ConditionAggregate, TheInitialCurveScoresOne) {
   const std::vector<std::map<std::string, double>> references = {{{"QF7", 0.04}}, {{"QF7", 0.01}}};
   const std::vector<Evaluation> runs = {run({{"QF7", 0.04}}), run({{"QF7", 0.01}})};
-  for (auto mode : {ConditionAggregate::kWeightedSum, ConditionAggregate::kMax}) {
+  for (AggregateRule mode :
+       {AggregateRule{ConditionAggregate::kWeightedSum}, AggregateRule{ConditionAggregate::kMax}}) {
     EXPECT_DOUBLE_EQ(combine_conditions(kTwo, mode, references, runs).values.at("QF7"), 1.0);
   }
 }
@@ -59,7 +60,8 @@ TEST(ConditionAggregate, AQfWithoutAPositiveReferenceIsNotAggregated) {
                                                                  {{"QF7", 0.01}, {"QF3", 1.0}}};
   const std::vector<Evaluation> runs = {run({{"QF7", 0.04}, {"QF3", 0.5}}),
                                         run({{"QF7", 0.01}, {"QF3", 0.5}})};
-  const Evaluation e = combine_conditions(kTwo, ConditionAggregate::kWeightedSum, references, runs);
+  const Evaluation e =
+      combine_conditions(kTwo, {ConditionAggregate::kWeightedSum}, references, runs);
   EXPECT_EQ(e.values.count("QF3"), 0u);
   EXPECT_EQ(e.values.count("QF7"), 1u);
 }
@@ -70,7 +72,7 @@ TEST(ConditionAggregate, AFailedConditionFailsTheCandidateAndIsNamed) {
   derailed.coefficients = {0.1, 0.2};
   derailed.status = sim::RunStatus::kDerailed;
   derailed.message = "flange climb";
-  const Evaluation e = combine_conditions(kTwo, ConditionAggregate::kWeightedSum, references,
+  const Evaluation e = combine_conditions(kTwo, {ConditionAggregate::kWeightedSum}, references,
                                           {run({{"QF7", 0.03}}), derailed});
   EXPECT_EQ(e.status, sim::RunStatus::kDerailed);
   EXPECT_EQ(e.message, "condition slow: derailed: flange climb");
@@ -79,7 +81,7 @@ TEST(ConditionAggregate, AFailedConditionFailsTheCandidateAndIsNamed) {
   const ObjectiveValue v = single_value_objective("QF7", 1e6).evaluate(e);
   EXPECT_TRUE(v.failed);
   EXPECT_EQ(v.value, 1e6);
-  EXPECT_THROW(combine_conditions(kTwo, ConditionAggregate::kMax, references, {derailed}),
+  EXPECT_THROW(combine_conditions(kTwo, {ConditionAggregate::kMax}, references, {derailed}),
                std::invalid_argument);
 }
 
@@ -88,7 +90,7 @@ TEST(ConditionAggregate, ARunStoppedAtItsBoundGivesALowerBoundAndAFailureOutrank
   Evaluation stopped = run({{"QF7", 0.05}});
   stopped.status = sim::RunStatus::kBounded;
   stopped.message = "QF7 above 0.048";
-  const Evaluation e = combine_conditions(kTwo, ConditionAggregate::kWeightedSum, references,
+  const Evaluation e = combine_conditions(kTwo, {ConditionAggregate::kWeightedSum}, references,
                                           {stopped, run({{"QF7", 0.012}})});
   EXPECT_EQ(e.status, sim::RunStatus::kBounded);
   EXPECT_EQ(e.message, "condition fast: bounded: QF7 above 0.048");
@@ -100,7 +102,7 @@ TEST(ConditionAggregate, ARunStoppedAtItsBoundGivesALowerBoundAndAFailureOutrank
   derailed.message = "flange climb";
   for (const auto& runs :
        {std::vector<Evaluation>{stopped, derailed}, std::vector<Evaluation>{derailed, stopped}}) {
-    const Evaluation f = combine_conditions(kTwo, ConditionAggregate::kMax, references, runs);
+    const Evaluation f = combine_conditions(kTwo, {ConditionAggregate::kMax}, references, runs);
     EXPECT_EQ(f.status, sim::RunStatus::kDerailed);
     EXPECT_EQ(f.message,
               "condition " +
@@ -120,7 +122,7 @@ std::map<std::string, double> slow_values(const std::vector<double>& x) {
 
 TEST(ConditionsBatchEvaluator, OneJobPerPointAndConditionAndTheInitialCurveOnce) {
   AnalyticBatchEvaluator fast(fast_values), slow(slow_values);
-  ConditionsBatchEvaluator evaluator(kTwo, ConditionAggregate::kWeightedSum, {&fast, &slow},
+  ConditionsBatchEvaluator evaluator(kTwo, {ConditionAggregate::kWeightedSum}, {&fast, &slow},
                                      {0.0, 0.0});
   const auto out = evaluator.evaluate({{0.0, 0.0}, {1.0, 0.0}, {2.0, -0.5}});
   ASSERT_EQ(out.size(), 3u);
@@ -139,7 +141,7 @@ TEST(ConditionsBatchEvaluator, OneJobPerPointAndConditionAndTheInitialCurveOnce)
 TEST(ConditionsBatchEvaluator, AnInitialCurveThatFailsInAConditionIsRefusedNamingIt) {
   AnalyticBatchEvaluator fast(fast_values);
   AnalyticBatchEvaluator slow(slow_values, [](const std::vector<double>&) { return true; });
-  ConditionsBatchEvaluator evaluator(kTwo, ConditionAggregate::kWeightedSum, {&fast, &slow},
+  ConditionsBatchEvaluator evaluator(kTwo, {ConditionAggregate::kWeightedSum}, {&fast, &slow},
                                      {0.0, 0.0});
   try {
     evaluator.evaluate({{1.0, 0.0}});
@@ -155,7 +157,8 @@ TEST(ConditionsBatchEvaluator, ADerailmentInOneConditionMakesTheCandidateInfeasi
   AnalyticBatchEvaluator fast(fast_values);
   AnalyticBatchEvaluator slow(slow_values, [](const std::vector<double>& x) { return x[0] > 1.2; });
   ConditionsBatchEvaluator evaluator({{"fast", 1.0}, {"slow", 1e-6}},
-                                     ConditionAggregate::kWeightedSum, {&fast, &slow}, {0.0, 0.0});
+                                     {ConditionAggregate::kWeightedSum}, {&fast, &slow},
+                                     {0.0, 0.0});
   OptimisationProblem p = box_problem({-1.0, -1.0}, {3.0, 1.0}, {0.0, 0.0});
   p.objectives = {single_value_objective("QF7", 1.0e3)};
   OptimiserSettings s;
@@ -180,7 +183,8 @@ TEST(ConditionsBatchEvaluator, ADerailmentInOneConditionMakesTheCandidateInfeasi
 
 TEST(ConditionsBatchEvaluator, EachConditionIsBoundedSoThatItAlonePassesTheAggregateBound) {
   // References at (0, 0): fast 5.25, slow 3; weights 0.5 and 0.3 (sum 0.8).
-  for (auto mode : {ConditionAggregate::kWeightedSum, ConditionAggregate::kMax}) {
+  for (AggregateRule mode :
+       {AggregateRule{ConditionAggregate::kWeightedSum}, AggregateRule{ConditionAggregate::kMax}}) {
     AnalyticBatchEvaluator fast(fast_values), slow(slow_values);
     ConditionsBatchEvaluator evaluator(kTwo, mode, {&fast, &slow}, {0.0, 0.0});
     const ValueBound bound{"QF7", 2.0};
@@ -188,7 +192,7 @@ TEST(ConditionsBatchEvaluator, EachConditionIsBoundedSoThatItAlonePassesTheAggre
     const auto s = evaluator.condition_bound(bound, 1);
     ASSERT_TRUE(f && s);
     EXPECT_EQ(f->value, "QF7");
-    const bool sum = mode == ConditionAggregate::kWeightedSum;
+    const bool sum = mode.kind == ConditionAggregate::kWeightedSum;
     EXPECT_NEAR(f->above, sum ? 2.0 * 0.8 / 0.5 * 5.25 : 2.0 * 5.25, 1e-12);
     EXPECT_NEAR(s->above, sum ? 2.0 * 0.8 / 0.3 * 3.0 : 2.0 * 3.0, 1e-12);
     // Checked against the aggregate itself: just above a condition's bound, with the other
@@ -207,7 +211,7 @@ TEST(ConditionsBatchEvaluator, EachConditionIsBoundedSoThatItAlonePassesTheAggre
 TEST(ConditionsSection, AggregateIsReadStrictly) {
   nlohmann::json section = {{"objective", "QF7"}, {"aggregate", "max"}};
   JsonReader r(section, "optimisation");
-  EXPECT_EQ(*parse_optimisation_section(r).aggregate, ConditionAggregate::kMax);
+  EXPECT_EQ(parse_optimisation_section(r).aggregate->kind, ConditionAggregate::kMax);
   section["aggregate"] = "mean";
   JsonReader bad(section, "optimisation");
   try {

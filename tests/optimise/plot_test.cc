@@ -47,7 +47,7 @@ TEST(OptimisePlots, ConditionsAreDrawnFromTheRunsFiles) {
   OptimisationProblem p = box_problem({-1.0, -1.0}, {1.0, 1.0}, {0.5, 0.5});
   p.objectives = {single_value_objective("QF7")};
   ConditionsBatchEvaluator evaluator({{"fast", 0.6}, {"slow", 0.4}},
-                                     ConditionAggregate::kWeightedSum, {&fast, &slow}, p.initial);
+                                     {ConditionAggregate::kWeightedSum}, {&fast, &slow}, p.initial);
   EvaluationLog log;
   OptimiserSettings s;
   s.algorithm = Algorithm::kPowell;

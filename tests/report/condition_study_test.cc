@@ -52,7 +52,7 @@ TEST(ConditionStudy, CrossTableNormalisesByTheInitialRowAndAggregates) {
   EXPECT_DOUBLE_EQ(t.aggregated(0), 1.0);
   // (0.5 * 0.75 + 0.25 * 1.2) / 0.75 = 0.9.
   EXPECT_NEAR(t.aggregated(1), 0.9, 1e-15);
-  t.aggregate = ConditionAggregate::kMax;
+  t.aggregate = {ConditionAggregate::kMax};
   EXPECT_DOUBLE_EQ(t.aggregated(1), 1.2);
   EXPECT_TRUE(std::isnan(t.aggregated(2)));
   EXPECT_TRUE(std::isnan(t.normalised(2, 1)));
