@@ -43,12 +43,16 @@ std::string describe(const AggregateRule& rule) {
 
 double aggregate_values(const std::vector<ConditionWeight>& conditions, const AggregateRule& rule,
                         const std::vector<double>& q) {
+  if (q.empty() || q.size() != conditions.size()) {
+    throw std::invalid_argument("aggregate_values: " + std::to_string(q.size()) + " values for " +
+                                std::to_string(conditions.size()) + " conditions");
+  }
   std::vector<double> weights;
   for (const ConditionWeight& c : conditions) weights.push_back(c.weight);
   switch (rule.kind) {
     case ConditionAggregate::kWeightedSum: {
       double sum = 0.0;
-      for (std::size_t c = 0; c < q.size(); ++c) sum += weights.at(c) * q[c];
+      for (std::size_t c = 0; c < q.size(); ++c) sum += weights[c] * q[c];
       return sum / total_weight(weights);
     }
     case ConditionAggregate::kMax:

@@ -51,8 +51,11 @@ def optimise_conditions(args):
         names.append(name)
         at_optimum.append(optimum["optimum"]["values"][column] / reference)
     usable = [r for r in rows if r["status"] == "ok" and r["objective_1"] is not None]
+    aggregate = optimum.get("aggregate", "")
+    if "aggregate_level" in optimum:
+        aggregate += f" at {optimum['aggregate_level']:g}"
     history.plot([r["evaluation"] for r in usable], [r["objective_1"] for r in usable], "k-",
-                 lw=0.8, label=f"aggregate ({optimum.get('aggregate', '')})")
+                 lw=0.8, label=f"aggregate ({aggregate})")
     history.axhline(1.0, color="grey", lw=0.5)
     history.set_yscale("log")
     history.set_xlabel("evaluation")

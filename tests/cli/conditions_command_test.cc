@@ -87,6 +87,43 @@ TEST(ConditionsCommand, OptimiseScoresEveryConditionAndWritesTheirValues) {
   }
 }
 
+TEST(ConditionsCommand, OptimiseWithCvarWritesTheAggregateAndItsLevel) {
+  nlohmann::json c = read(source_path("tests/data/short-route-conditions.json"));
+  c["conditions"][1]["vehicle"] = source_path("cases/vehicles/two-axle-freight-car-empty.json");
+  c["optimisation"]["aggregate"] = "cvar";
+  c["optimisation"]["aggregate_level"] = 0.5;
+  const auto dir = fresh_dir("conditions_cvar");
+  std::ofstream(dir / "cvar.json") << c.dump();
+  const auto run = run_tcopt("optimise " + (dir / "cvar.json").string() +
+                             " --workers 2 --no-plot --no-record --out " + (dir / "out").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto optimum = read(dir / "out" / "optimum.json");
+  EXPECT_EQ(optimum["aggregate"], "cvar");
+  EXPECT_EQ(optimum["aggregate_level"], 0.5);
+  EXPECT_EQ(optimum["common_random_numbers"], true);
+  EXPECT_FALSE(optimum["common_random_numbers_reason"].get<std::string>().empty());
+  EXPECT_NEAR(optimum["initial"]["objectives"][0].get<double>(), 1.0, 1e-12);
+  // Shares 0.7 (fast) and 0.3 (empty), tail 0.5: the fast train alone fills it when it is the
+  // worse, else the empty train's 0.3 and 0.2 of the fast train's.
+  const auto& values = optimum["optimum"]["values"];
+  double q[2];
+  for (int k = 0; k < 2; ++k) {
+    const auto& condition = optimum["conditions"][k];
+    const std::string name = condition["name"];
+    q[k] = values[name + "/QF7"].get<double>() / condition["initial_values"]["QF7"].get<double>();
+  }
+  const double expected = q[0] >= q[1] ? q[0] : (0.3 * q[1] + 0.2 * q[0]) / 0.5;
+  EXPECT_NEAR(optimum["optimum"]["objectives"][0].get<double>(), expected, 1e-12);
+  // Without its level the aggregate is refused, naming the field.
+  c["optimisation"].erase("aggregate_level");
+  std::ofstream(dir / "no-level.json") << c.dump();
+  const auto refused = run_tcopt("optimise " + (dir / "no-level.json").string() +
+                                 " --no-plot --out " + (dir / "refused").string());
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("optimisation.aggregate_level"), std::string::npos)
+      << refused.output;
+}
+
 TEST(ConditionsCommand, BadConditionsExitTwoNamingTheField) {
   const std::string empty_car = source_path("cases/vehicles/two-axle-freight-car-empty.json");
   nlohmann::json c = read(source_path("tests/data/short-route-conditions.json"));

@@ -37,7 +37,8 @@ int run_plot(const std::vector<std::string>& args) {
 
 TEST(OptimisePlots, ConditionsAreDrawnFromTheRunsFiles) {
   const auto dir = test_support::fresh_dir("optimise_plots_conditions");
-  // Two conditions of the analytic problem, scored through the conditions evaluator.
+  // Two conditions of the analytic problem, scored through the conditions evaluator (a cvar,
+  // so that the legend names its level too).
   AnalyticBatchEvaluator fast([](const std::vector<double>& x) {
     return std::map<std::string, double>{{"QF7", 1.0 + x[0] * x[0]}};
   });
@@ -47,14 +48,15 @@ TEST(OptimisePlots, ConditionsAreDrawnFromTheRunsFiles) {
   OptimisationProblem p = box_problem({-1.0, -1.0}, {1.0, 1.0}, {0.5, 0.5});
   p.objectives = {single_value_objective("QF7")};
   ConditionsBatchEvaluator evaluator({{"fast", 0.6}, {"slow", 0.4}},
-                                     {ConditionAggregate::kWeightedSum}, {&fast, &slow}, p.initial);
+                                     {ConditionAggregate::kCvar, 0.6}, {&fast, &slow}, p.initial);
   EvaluationLog log;
   OptimiserSettings s;
   s.algorithm = Algorithm::kPowell;
   s.max_evaluations = 30;
   const OptimisationResult r = optimise(p, s, evaluator, log);
   log.write_csv((dir / "steps.csv").string(), p.coefficient_names, log.value_names());
-  nlohmann::json optimum = {{"aggregate", "weighted_sum"},
+  nlohmann::json optimum = {{"aggregate", "cvar"},
+                            {"aggregate_level", 0.6},
                             {"optimum", {{"values", r.best.values}}},
                             {"conditions", nlohmann::json::array()}};
   for (const auto& [name, weight] : {std::pair{"fast", 0.6}, std::pair{"slow", 0.4}}) {
