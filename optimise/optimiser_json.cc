@@ -185,6 +185,20 @@ OptimisationSpec parse_optimisation_section(JsonReader& r) {
     require_positive(y.field("scale"), limit.scale_m);
     spec.end_offset = limit;
   }
+  if (r.has("same_alignment")) {
+    JsonReader a = r.object("same_alignment");
+    const auto si = [](std::optional<double> milli) -> std::optional<double> {
+      if (milli) return *milli * 1e-3;
+      return std::nullopt;
+    };
+    SameAlignmentTolerances tolerances;
+    tolerances.end_angle_rad = si(a.optional_number("end_angle_mrad"));
+    tolerances.shift_m = si(a.optional_number("shift_mm"));
+    tolerances.centre_station_m = si(a.optional_number("centre_station_mm"));
+    a.finish();
+    validate(tolerances, r.field("same_alignment"));
+    spec.same_alignment = tolerances;
+  }
   if (r.has("coefficient_sharing")) {
     const std::string sharing = r.string("coefficient_sharing");
     if (sharing == "shared") {

@@ -13,6 +13,7 @@
 #include "optimise/optimised_transitions.h"
 #include "optimise/optimiser_settings.h"
 #include "optimise/problem.h"
+#include "optimise/same_alignment.h"
 
 namespace tcopt::coordinator {
 
@@ -43,6 +44,8 @@ std::vector<ValueLimit> parse_value_limits(const nlohmann::json& value, const st
 ///    "constraints": [{"value": "a_max_mps2", "upper": 1.0, "scale": 0.1}],
 ///    "end_angle_as_clothoid": 1e-3,      (optional: tolerance of that geometric constraint)
 ///    "y_end_m": {"lower": 0.5, "upper": 0.8, "scale": 0.01},   (optional: bounds on y(L))
+///    "same_alignment": {"end_angle_mrad": 0.1, "shift_mm": 10, "centre_station_mm": 50},
+///                                        (optional, each key too: the initial curve's circle)
 ///    "coefficient_sharing": "shared",    (or "separate": each transition its own A'_i)
 ///    "aggregate": "weighted_sum",        (or "max"; a case with "conditions" only)
 ///    "optimiser": {...}}
@@ -61,6 +64,9 @@ struct OptimisationSpec {
     double scale_m = 0.01;  ///< a violation is measured in units of this, m, > 0
   };
   std::optional<EndOffsetLimit> end_offset;
+  /// How far every optimised transition's circle may move from the initial curve's, when
+  /// switched on.
+  std::optional<SameAlignmentTolerances> same_alignment;
   /// Whether the route's polynomial transitions share one coefficient vector.
   CoefficientSharing sharing = CoefficientSharing::kShared;
   /// How a case's operating conditions make one value per QF ("aggregate"; only for a case

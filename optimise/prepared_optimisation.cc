@@ -81,6 +81,12 @@ PreparedOptimisation prepare_optimisation(const nlohmann::json& root, const std:
       p.problem.coefficient_constraints.push_back(std::move(k));
     }
   }
+  if (p.spec.same_alignment) {
+    SameAlignmentTerms terms = same_alignment(
+        *p.transitions, p.parsed.route, *p.spec.same_alignment, "optimisation.same_alignment");
+    for (auto& k : terms.constraints) p.problem.coefficient_constraints.push_back(std::move(k));
+    p.problem.coefficient_values = std::move(terms.values);
+  }
   p.problem.validate(p.spec.settings.algorithm);
   p.spec.settings.validate();
   prepare_conditions(p, name);

@@ -93,6 +93,11 @@ void OptimisationProblem::validate(Algorithm algorithm) const {
     if (!coefficient_constraints[j].function) throw InputError(field + ".function", "is empty");
     require_positive(field + ".scale", coefficient_constraints[j].scale);
   }
+  for (std::size_t j = 0; j < coefficient_values.size(); ++j) {
+    const std::string field = "problem.coefficient_values[" + std::to_string(j) + "]";
+    if (coefficient_values[j].name.empty()) throw InputError(field + ".name", "is empty");
+    if (!coefficient_values[j].function) throw InputError(field + ".function", "is empty");
+  }
   const bool population = algorithm == Algorithm::kPso || algorithm == Algorithm::kGaco ||
                           algorithm == Algorithm::kHybrid || algorithm == Algorithm::kNsga2 ||
                           algorithm == Algorithm::kAsyncDe;

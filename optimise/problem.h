@@ -35,6 +35,17 @@ struct CoefficientConstraint {
   double scale = 1.0;
 };
 
+/// A named quantity of the coefficients alone, recorded with every evaluation (a column of
+/// steps.csv, an entry of optimum.json's "values") so that the quantity a geometric
+/// constraint bounds can be read beside the results. Value limits and objectives see only
+/// the evaluation's own values, never these.
+struct CoefficientValue {
+  /// Its name among the values, with its unit unless SI (e.g. "shift_change_mm").
+  std::string name;
+  /// v(A'), finite for every finite A'.
+  std::function<double(const std::vector<double>&)> function;
+};
+
 /// What to optimise: the free coefficients, their bounds b_i < A'_i < c_i, the starting
 /// points, the objective(s) and any extra constraints. A plain value (pagmo style).
 struct OptimisationProblem {
@@ -56,6 +67,8 @@ struct OptimisationProblem {
   std::vector<ValueLimit> value_limits;
   /// Extra constraints on the coefficients.
   std::vector<CoefficientConstraint> coefficient_constraints;
+  /// Quantities of the coefficients recorded with every evaluation.
+  std::vector<CoefficientValue> coefficient_values;
 
   std::size_t dimension() const { return lower.size(); }
 

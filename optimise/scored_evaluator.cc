@@ -19,6 +19,9 @@ LogEntry ScoredEvaluator::score(const Evaluation& evaluation, const PointTag& ta
   entry.message = evaluation.message;
   entry.from_store = evaluation.from_store;
   entry.values = evaluation.values;
+  for (const CoefficientValue& v : problem_.coefficient_values) {
+    entry.values[v.name] = v.function(evaluation.coefficients);
+  }
   // A bounded run's values are lower bounds: its objectives are their weighted sums (lower
   // bounds too, for positive weights), and the entry counts as failed (not a result).
   entry.bounded = evaluation.status == sim::RunStatus::kBounded;

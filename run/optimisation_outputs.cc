@@ -8,6 +8,7 @@
 #include "alignment/alignment_files.h"
 #include "common/sim/model_version.h"
 #include "optimise/optimum_report.h"
+#include "optimise/same_alignment.h"
 #include "optimise/shape_table.h"
 #include "run/plot_runner.h"
 #include "run/simulation_output.h"
@@ -53,6 +54,11 @@ nlohmann::json optimum_report(const PreparedOptimisation& p, const RunRecord& r,
   report["free_coefficient_names"] = p.problem.coefficient_names;
   report["initial"]["free_coefficients"] = result.initial.coefficients;
   report["optimum"]["free_coefficients"] = result.best.coefficients;
+  if (p.spec.same_alignment) {
+    // The reference of the recorded changes (values "shift_change_mm", ...).
+    report["same_alignment"] =
+        coordinator::same_alignment_json(transitions, p.parsed.route, *p.spec.same_alignment);
+  }
   // How busy the optimisation kept the service: the workers' evaluation seconds over
   // worker slots x wall time (results from the store cost none).
   report["service"] = {{"worker_slots", r.worker_slots},

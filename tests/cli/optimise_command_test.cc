@@ -287,3 +287,50 @@ TEST(OptimiseCommand, DefaultMethodGivesTheSameRunOnOneAndTwoWorkers) {
 
 }  // namespace
 }  // namespace tcopt
+
+namespace tcopt {
+namespace {
+
+// "The same alignment" end to end: the optimum's circle within the tolerances of the initial
+// curve's, as optimum.json and steps.csv report it.
+TEST(OptimiseCommand, SameAlignmentHoldsTheOptimumToTheInitialCircle) {
+  nlohmann::json c =
+      nlohmann::json::parse(std::ifstream(source_path("tests/data/short-route-optimise.json")));
+  c["optimisation"]["same_alignment"] = {{"end_angle_mrad", 0.1}, {"shift_mm", 10.0}};
+  const auto dir = fresh_dir("optimise_same_alignment");
+  const std::string case_file = (dir / "case.json").string();
+  std::ofstream(case_file) << c.dump();
+  const auto run = run_tcopt("optimise " + case_file + " --workers 2 --no-plot --no-record --out " +
+                             (dir / "out").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto optimum = nlohmann::json::parse(std::ifstream(dir / "out" / "optimum.json"));
+  ASSERT_TRUE(optimum["feasible"].get<bool>()) << optimum.dump(2);
+  const auto& held = optimum["same_alignment"];
+  EXPECT_EQ(held["tolerances"], nlohmann::json({{"end_angle_mrad", 0.1}, {"shift_mm", 10.0}}));
+  ASSERT_EQ(held["initial"].size(), 1u);
+  EXPECT_EQ(held["initial"][0]["transition"], "route.sections[1].transition.shape");
+  // Eq. 11 turns as the clothoid does, L/(2R), on its own circle.
+  EXPECT_NEAR(held["initial"][0]["end_angle_mrad"].get<double>(), 60.0 / 1200.0 * 1e3, 1e-9);
+  EXPECT_GT(held["initial"][0]["shift_mm"].get<double>(), 0.0);
+  const auto& initial = optimum["initial"]["values"];
+  const auto& best = optimum["optimum"]["values"];
+  for (const char* name :
+       {"end_angle_change_mrad", "shift_change_mm", "centre_station_change_mm"}) {
+    EXPECT_NEAR(initial[name].get<double>(), 0.0, 1e-9) << name;
+    EXPECT_TRUE(best[name].is_number()) << name;
+  }
+  const double slack = 1e-4;  // the feasibility tolerance, in units of 1 mrad and 1 mm
+  EXPECT_LE(std::abs(best["end_angle_change_mrad"].get<double>()), 0.1 + slack);
+  EXPECT_LE(std::abs(best["shift_change_mm"].get<double>()), 10.0 + slack);
+  // steps.csv has the recorded changes beside the simulation's values.
+  std::ifstream steps(dir / "out" / "steps.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(steps, line));
+  const auto header = split(line);
+  const std::size_t shift = column(header, "shift_change_mm");
+  ASSERT_TRUE(std::getline(steps, line));
+  EXPECT_NEAR(std::stod(split(line)[shift]), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace tcopt
