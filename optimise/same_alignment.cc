@@ -39,18 +39,22 @@ std::vector<track::CircleAlignment> alignments_of(const track::RouteSpec& spec,
 
 void require_straight_to_circle(const OptimisedTransitions& transitions,
                                 const track::RouteSpec& route, const std::string& path) {
+  // Beyond the route's ends there is no neighbour: neither a straight nor a circle.
+  const auto kind = [&route](std::size_t i) {
+    return i < route.sections.size() ? route.sections[i].kind : track::SectionKind::kTransition;
+  };
   for (const auto& tr : transitions.transitions()) {
     const auto i = static_cast<std::size_t>(tr.section);
-    // A route starts and ends with a straight or a circle, so a transition has both.
-    const track::SectionKind before = route.sections[i - 1].kind,
-                             after = route.sections[i + 1].kind;
+    const track::SectionKind before = i > 0 ? kind(i - 1) : track::SectionKind::kTransition;
+    const track::SectionKind after = kind(i + 1);
     const bool straight_to_circle =
         (before == track::SectionKind::kStraight && after == track::SectionKind::kCircle) ||
         (before == track::SectionKind::kCircle && after == track::SectionKind::kStraight);
     if (!straight_to_circle) {
-      throw InputError(path, "holds a transition between a straight and a circle, but " + tr.path +
-                                 " (route.sections[" + std::to_string(i) +
-                                 "]) does not join a straight to a circle");
+      throw InputError(path,
+                       "needs every optimised transition to join a straight to a circle "
+                       "(the shift is measured from the straight); " +
+                           tr.path + " does not");
     }
   }
 }

@@ -192,6 +192,34 @@ TEST(SameAlignment, AnOptimisationEndsWithinItsTolerance) {
             << " evaluations\n";
 }
 
+// A compound route ST-TC-CC-TC-ST with one shared curve: each transition is measured on its
+// own, its entrance or exit circle, under its own prefix.
+TEST(SameAlignment, EveryTransitionOfACompoundRouteIsHeldUnderItsPrefix) {
+  nlohmann::json c = route_case();
+  auto& sections = c["route"]["sections"];
+  sections.push_back({{"transition", {{"length_m", 40.0}, {"shape", eq11_shape()}}}});
+  sections.push_back({{"straight", {{"length_m", 20.0}}}});
+  const track::RouteSpec route = cases::parse_case(c).route;
+  const OptimisedTransitions t(route, CoefficientSharing::kShared);
+  const SameAlignmentTerms terms = same_alignment(t, route, {1e-4, 0.01, 0.05}, "same_alignment");
+  EXPECT_EQ(terms.constraints.size(), 12u);
+  EXPECT_EQ(terms.constraints[0].name, "T1.end angle - initial's <= 0.1 mrad");
+  EXPECT_EQ(terms.constraints[11].name, "T2.centre station - initial's >= -50 mm");
+  ASSERT_EQ(terms.values.size(), 6u);
+  EXPECT_EQ(terms.values[3].name, "T2.end_angle_change_mrad");
+  const std::vector<double> x0 = t.problem({single_value_objective("QF7")}).initial;
+  for (const auto& v : terms.values) EXPECT_NEAR(v.function(x0), 0.0, 1e-9) << v.name;
+  // The shorter exit curve turns less, so the same change of curve moves its circle less.
+  const std::vector<double> x = {-0.3, -2.0};
+  const double entrance = value_of(terms, "T1.end_angle_change_mrad", x);
+  const double exit = value_of(terms, "T2.end_angle_change_mrad", x);
+  EXPECT_LT(entrance, 0.0);
+  EXPECT_NEAR(exit / entrance, 40.0 / kL, 1e-12);
+  const auto initial = initial_alignments(t, route);
+  ASSERT_EQ(initial.size(), 2u);
+  EXPECT_NEAR(initial[1].end_angle, 40.0 / (2 * kR), 1e-15);
+}
+
 OptimisationSpec section(const std::string& text) {
   const auto json = nlohmann::json::parse(text);
   JsonReader reader(json, "optimisation");
