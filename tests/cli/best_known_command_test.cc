@@ -52,7 +52,7 @@ TEST(BestKnownOptima, EachRecordedValueIsTheModelsOwnAtItsCoefficients) {
 TEST(BestKnownOptima, TheDefaultReachesTheSeedRoutesWithinATenthOfAPercentIn150Evaluations) {
   const auto dir = fresh_dir("best_known_default");
   nlohmann::json c = read_json(source_path("cases/paper-route.json"));
-  c["optimisation"] = {{"optimiser", {{"max_evaluations", 150}}}};
+  c["optimisation"] = {{"objective", "QF7"}, {"optimiser", {{"max_evaluations", 150}}}};
   // The file's name is the case's name: the best known entry is found by it.
   std::ofstream(dir / "paper-route.json") << c.dump(1);
   const auto run = run_tcopt("optimise " + (dir / "paper-route.json").string() +
