@@ -21,6 +21,8 @@ void register_keys_command(CLI::App& app, int& exit_code);
 void register_submit_command(CLI::App& app, int& exit_code);
 void register_status_command(CLI::App& app, int& exit_code);
 void register_results_command(CLI::App& app, int& exit_code);
+/// `tcopt cancel CAMPAIGN` or `tcopt cancel --optimisation ID`: stop it on the coordinator.
+void register_cancel_command(CLI::App& app, int& exit_code);
 void register_sweep_command(CLI::App& app, int& exit_code);
 /// `tcopt optimise CASE.json --out DIR`: optimise the case's polynomial transition.
 void register_optimise_command(CLI::App& app, int& exit_code);

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   tcopt::cli::register_submit_command(app, exit_code);
   tcopt::cli::register_status_command(app, exit_code);
   tcopt::cli::register_results_command(app, exit_code);
+  tcopt::cli::register_cancel_command(app, exit_code);
   tcopt::cli::register_sweep_command(app, exit_code);
   tcopt::cli::register_optimise_command(app, exit_code);
   tcopt::cli::register_campaign_command(app, exit_code);

@@ -23,6 +23,22 @@ int print_status(std::int64_t campaign, const QueryOptions& o, std::ostream& out
   return 0;
 }
 
+int cancel_campaign(std::int64_t campaign, const QueryOptions& o, std::ostream& out) {
+  require_wire_id("campaign", campaign);
+  out << proto::encode(connect(o.connection, o.request_timeout_s)->cancel(campaign)) << '\n';
+  return 0;
+}
+
+void require_wire_id(const std::string& option, std::int64_t id) {
+  // The integers a double holds exactly (proto's kMaxCount), so that any client reads ids
+  // back unchanged.
+  constexpr std::int64_t kMaxId = std::int64_t{1} << 53;
+  if (id < 1 || id > kMaxId) {
+    throw InputError(option,
+                     std::to_string(id) + " is outside [1, " + std::to_string(kMaxId) + "]");
+  }
+}
+
 int export_results(const ResultsOptions& o, std::ostream& out) {
   if (o.format != "json" && o.format != "csv") {
     throw InputError("--format", "'" + o.format + "' is not json or csv");

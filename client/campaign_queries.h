@@ -1,5 +1,6 @@
 #pragma once
-// What `tcopt submit`, `tcopt status` and `tcopt results` do against a running coordinator.
+// What `tcopt submit`, `tcopt status`, `tcopt cancel` and `tcopt results` do against a running
+// coordinator.
 
 #include <cstdint>
 #include <iosfwd>
@@ -29,6 +30,15 @@ int submit_campaign(const SubmitOptions& options, std::ostream& out);
 /// Prints campaign `campaign`'s job counts as JSON on `out` (0: the whole service and its
 /// workers). Returns the exit code (0).
 int print_status(std::int64_t campaign, const QueryOptions& options, std::ostream& out);
+
+/// Sends cancel for campaign `campaign` (its queued jobs; those running complete) and prints
+/// the reply as JSON. Returns the exit code (0).
+int cancel_campaign(std::int64_t campaign, const QueryOptions& options, std::ostream& out);
+
+/// Throws InputError naming `option` unless `id` is in [1, 2^53], the wire's range of a
+/// campaign's or hosted optimisation's id (docs/protocol.md): a command refuses it as bad input
+/// (exit 2) before it connects, rather than sending what the coordinator refuses.
+void require_wire_id(const std::string& option, std::int64_t id);
 
 struct ResultsOptions {
   std::int64_t campaign = 0;

@@ -91,6 +91,14 @@ int print_optimisation_status(std::int64_t optimisation, const QueryOptions& que
   return 0;
 }
 
+int cancel_optimisation(std::int64_t optimisation, const QueryOptions& query, std::ostream& out) {
+  require_wire_id("--optimisation", optimisation);
+  const auto reply =
+      connect(query.connection, query.request_timeout_s)->optimisation_cancel(optimisation);
+  out << proto::encode(reply) << '\n';
+  return 0;
+}
+
 int fetch_optimisation_results(const OptimisationResultsOptions& o, std::ostream& out) {
   if (o.out.empty()) {
     throw InputError("--out", "must name the directory the optimisation's outputs go to");

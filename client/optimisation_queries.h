@@ -1,7 +1,8 @@
 #pragma once
-// What `tcopt optimise --detach`, `tcopt status --optimisation` and `tcopt results
-// --optimisation` do: hand an optimisation to a running coordinator, ask where it stands, and
-// fetch what it wrote (docs/service.md, "Hosted optimisations").
+// What `tcopt optimise --detach`, `tcopt status --optimisation`, `tcopt cancel
+// --optimisation` and `tcopt results --optimisation` do: hand an optimisation to a running
+// coordinator, ask where it stands, stop it, and fetch what it wrote (docs/service.md,
+// "Hosted optimisations").
 
 #include <cstdint>
 #include <iosfwd>
@@ -22,6 +23,11 @@ int submit_optimisation(const std::string& case_file, const QueryOptions& query,
 /// so far, its directory on the coordinator's machine). Returns the exit code (0).
 int print_optimisation_status(std::int64_t optimisation, const QueryOptions& query,
                               std::ostream& out);
+
+/// Sends optimisation_cancel and prints the reply as JSON (its state afterwards: cancelled, or
+/// the done or failed it had reached before). An id outside the wire's [1, 2^53] is an
+/// InputError naming --optimisation, before anything is sent. Returns the exit code (0).
+int cancel_optimisation(std::int64_t optimisation, const QueryOptions& query, std::ostream& out);
 
 struct OptimisationResultsOptions {
   std::int64_t optimisation = 0;

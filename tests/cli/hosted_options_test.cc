@@ -1,5 +1,6 @@
 // The command-line options of hosted optimisations refused before anything is sent: exit 2
-// and the option or field named (the service tests run them against a coordinator).
+// and the option or field named (the service tests run them against a coordinator); tcopt
+// cancel's ids as well.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -64,6 +65,36 @@ TEST(HostedOptions, BadCombinationsAreRefusedNamingTheOption) {
   run = run_tcopt("results --optimisation 4 --format csv --out x" + to);
   EXPECT_NE(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("excludes"));
+}
+
+// tcopt cancel: what it is given is refused before it connects (nothing listens at `to`).
+TEST(HostedOptions, CancelRefusesABadIdNamingTheOption) {
+  const auto dir = fresh_dir("hosted_cancel_options");
+  const std::string to = " --to ipc://" + (dir / "nobody.sock").string();
+
+  auto run = run_tcopt("cancel" + to);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("campaign: give a campaign id or --optimisation ID"));
+
+  run = run_tcopt("cancel --optimisation 0" + to);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("--optimisation: 0 is outside [1, 9007199254740992]"));
+
+  run = run_tcopt("cancel --optimisation 9007199254740993" + to);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("--optimisation: 9007199254740993 is outside"));
+
+  run = run_tcopt("cancel -4" + to);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("campaign: -4 is outside [1, 9007199254740992]"));
+
+  run = run_tcopt("cancel 3 --optimisation 4" + to);
+  EXPECT_NE(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("excludes"));
+
+  run = run_tcopt("cancel --optimisation four" + to);
+  EXPECT_NE(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("--optimisation"));
 }
 
 }  // namespace

@@ -168,6 +168,49 @@ TEST(HostedOptimisation, ACancelledOneStopsAndStaysCancelled) {
   EXPECT_TRUE(children_of(svc.coordinator().pid()).empty());
 }
 
+// tcopt cancel, as a user runs it: the reply printed as JSON, exit 0; a second cancel says the
+// same; an unknown id is the coordinator's not_found (exit 1, as tcopt status). Its campaign
+// form cancels a campaign's queued jobs.
+TEST(HostedOptimisation, TcoptCancelStopsItAndPrintsTheReply) {
+  ServiceUnderTest svc("hosted_cancel_command");
+  start_service(svc);
+  auto client = svc.client(10.0);
+  const auto id = client->optimise_submit({hosted_case(0.3, 60), "r", ""}).optimisation;
+  ASSERT_TRUE(wait_until([&] { return client->optimisation_status(id).evaluations >= 1; }, 30));
+  const auto children = children_of(svc.coordinator().pid());
+  const std::string to = " --to " + svc.api_endpoint();
+
+  auto run = run_tcopt("cancel --optimisation " + std::to_string(id) + to);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto reply = nlohmann::json::parse(run.output);
+  EXPECT_EQ(reply.at("type"), "optimisation_cancel_reply");
+  EXPECT_EQ(reply.at("optimisation"), id);
+  EXPECT_EQ(reply.at("state"), "cancelled");
+  EXPECT_TRUE(wait_until([&] { return all_gone(children); }, 10)) << "its process stopped";
+  EXPECT_EQ(client->optimisation_status(id).state, "cancelled");
+
+  run = run_tcopt("cancel --optimisation " + std::to_string(id) + to);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(nlohmann::json::parse(run.output).at("state"), "cancelled");
+
+  run = run_tcopt("cancel --optimisation 999" + to);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("not_found: optimisation: 999 does not exist"));
+
+  // A campaign of 8 jobs of 0.5 s on 2 workers: most are still queued when it is cancelled.
+  proto::SubmitRequest sweep;
+  sweep.case_content = slow_case(0.5);
+  for (int i = 0; i < 8; ++i) sweep.coefficient_sets.push_back(paper_coefficients(0.01 * i));
+  const auto campaign = client->submit(sweep).campaign;
+  run = run_tcopt("cancel " + std::to_string(campaign) + to);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto cancelled = nlohmann::json::parse(run.output);
+  EXPECT_EQ(cancelled.at("type"), "cancel_reply");
+  EXPECT_EQ(cancelled.at("campaign"), campaign);
+  EXPECT_GE(cancelled.at("cancelled").get<int>(), 1);
+  EXPECT_EQ(client->status(campaign).cancelled, cancelled.at("cancelled").get<int>());
+}
+
 TEST(HostedOptimisation, AMalformedSubmissionIsRefusedNamingTheField) {
   ServiceUnderTest svc("hosted_refused");
   start_service(svc);
