@@ -70,6 +70,12 @@ add_test(NAME python_client_package
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_package_test.py
           $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})
 set_tests_properties(python_client_package PROPERTIES LABELS service TIMEOUT 300)
+# Its hosted optimisations (submit, follow, results, cancel; a retried submission's key)
+# against a coordinator with 2 workers, on tests/data/short-route-optimise.json.
+add_test(NAME python_client_hosted_optimisations
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/hosted_optimisation_test.py
+          $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})
+set_tests_properties(python_client_hosted_optimisations PROPERTIES LABELS service TIMEOUT 120)
 
 # The alignment files (issue 30, docs/alignment-export.md): `tcopt curve` and `tcopt optimise`
 # write them for the seed's route and the routes of tests/data/alignment/ (fixture

@@ -4,6 +4,11 @@
     with Client("tcp://127.0.0.1:5556") as c:
         campaign = c.submit_sweep(case, [(-0.3, -0.2, 5), 1.25, -2.0, 1.1667])["campaign"]
         results = c.wait_for_results(campaign, timeout_s=600)
+
+        optimisation = c.submit_optimisation(case)["optimisation"]   # hosted: runs without us
+        for status in c.follow_optimisation(optimisation, timeout_s=3600):
+            print(status["state"], status["evaluations"], status.get("best"))
+        steps, optimum = c.optimisation_results(optimisation)        # a shared store only
 """
 
 import json
@@ -11,6 +16,8 @@ import secrets
 import time
 
 import zmq
+
+from .hosted import ENDED_STATES, read_outputs, require_self_contained
 
 PROTOCOL_VERSION = 1
 
@@ -151,3 +158,69 @@ class Client:
                 raise TimeoutError(f"campaign {campaign} not complete after {timeout_s} s")
             if not page["results"] and time.monotonic() - asked < 0.5 * wait_s:
                 time.sleep(poll_s)
+
+    def submit_optimisation(self, case, idempotency_key=None, name=None):
+        """Hands an optimisation to the coordinator, which runs it to its end whether or not
+        this client stays (docs/service.md, "Hosted optimisations"); returns the reply,
+        {"optimisation": ID, "created": bool}.
+
+        `case`: a dict, the self-contained case with its "optimisation" section (the
+        coordinator's defaults without one): its vehicle, track and conditions' vehicles as
+        content, never file names (ValueError naming the field, before anything is sent).
+        `idempotency_key`: None gives a fresh random key, the same for every retry of this
+        call, so a retry whose first reply was lost starts no second search; a key given
+        returns the first submission's optimisation with "created" false when repeated.
+        `name`: the case's name when it has none (1-64 characters of [A-Za-z0-9_.-])."""
+        require_self_contained(case)
+        message = {"type": "optimise_submit", "case": case,
+                   "idempotency_key": _new_key() if idempotency_key is None else idempotency_key}
+        if name is not None:
+            message["name"] = name
+        return self.request(message)
+
+    def optimisation_status(self, optimisation):
+        """Where a hosted optimisation stands: state (queued, running, done, failed,
+        cancelled), evaluations of its budget, best (absent until there is one), objective,
+        termination, message, directory (on the coordinator's machine), starts."""
+        return self.request({"type": "optimisation_status", "optimisation": int(optimisation)})
+
+    def cancel_optimisation(self, optimisation):
+        """Stops a queued or running optimisation; the reply's state is cancelled, or the done
+        or failed it had reached before."""
+        return self.request({"type": "optimisation_cancel", "optimisation": int(optimisation)})
+
+    def follow_optimisation(self, optimisation, interval_s=1.0, timeout_s=3600.0):
+        """Yields the optimisation's status dict first and then whenever its state or number
+        of evaluations changes, until it is done, failed or cancelled (that status is the
+        last one yielded); TimeoutError when it has not ended after `timeout_s`.
+
+        optimisation_status has no long poll (no wait field, unlike a results request), so
+        this asks every `interval_s` seconds. A coordinator restarting meanwhile costs a
+        request's retries, not the generator (each request retries up to the client's
+        timeout_s)."""
+        deadline = time.monotonic() + float(timeout_s)
+        seen = None
+        while True:
+            status = self.optimisation_status(optimisation)
+            now = (status["state"], status.get("evaluations", 0))
+            if now != seen:
+                seen = now
+                yield status
+            if status["state"] in ENDED_STATES:
+                return
+            if time.monotonic() >= deadline:
+                raise TimeoutError(f"optimisation {optimisation} still {status['state']} after "
+                                   f"{timeout_s} s ({now[1]} of {status.get('budget', 0)} "
+                                   "evaluation(s))")
+            time.sleep(max(0.0, min(float(interval_s), deadline - time.monotonic())))
+
+    def optimisation_results(self, optimisation):
+        """The outputs of a done optimisation: (steps, optimum), steps.csv as a pandas
+        DataFrame and optimum.json as a dict, read as `tcopt results --optimisation` reads
+        them: from the directory its status names, which must be reachable from this machine
+        (the coordinator's store on a shared file system), checked to be that directory (its
+        progress file says done after the status's evaluations). The API has no message that
+        carries the outputs. Raises OptimisationUnavailable (with .status) while it is queued
+        or running, when it failed or was cancelled, or when the directory is not this
+        machine's to read."""
+        return read_outputs(self.optimisation_status(optimisation))
