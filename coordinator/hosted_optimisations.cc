@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "common/util/input_error.h"
+#include "coordinator/submitted_case.h"
 #include "optimise/prepared_optimisation.h"
 #include "proto/printable.h"
 #include "proto/protocol.h"
@@ -27,30 +28,6 @@ constexpr std::size_t kMaxProgressBytes = 64 * 1024;
 constexpr std::size_t kLogTailBytes = 8192;
 /// Texts taken from a child's files into a status reply, well inside the wire's text limit.
 constexpr std::size_t kMaxEchoedBytes = 1000;
-
-/// A case names its vehicle and track parameter files or carries their content. On the
-/// coordinator a name would be read from the coordinator's own file system, which a client
-/// must never reach: a hosted optimisation's case carries the content (`tcopt optimise
-/// --detach` sends it so, as it sends a job's case).
-void require_self_contained(const nlohmann::json& c) {
-  const auto refuse = [](const std::string& field, const nlohmann::json& value) {
-    throw InputError(field, "names a file (" + proto::printable(value.get<std::string>(), 100) +
-                                "): the case must carry the file's content in its place "
-                                "(tcopt optimise --detach sends it so)");
-  };
-  for (const char* field : {"vehicle", "track"}) {
-    if (const auto it = c.find(field); it != c.end() && it->is_string()) refuse(field, *it);
-  }
-  const auto conditions = c.find("conditions");
-  if (conditions == c.end() || !conditions->is_array()) return;
-  for (std::size_t i = 0; i < conditions->size(); ++i) {
-    const auto& condition = (*conditions)[i];
-    if (!condition.is_object()) continue;  // parse_case names the problem
-    if (const auto it = condition.find("vehicle"); it != condition.end() && it->is_string()) {
-      refuse("conditions[" + std::to_string(i) + "].vehicle", *it);
-    }
-  }
-}
 
 /// The first `most` bytes of a file, and whether there was more.
 std::pair<std::string, bool> read_head(const fs::path& path, std::size_t most) {

@@ -53,7 +53,29 @@ TEST(Refusal, ASubmittedCaseNamingAFileIsRefused) {
   c["conditions"] = {{{"name", "fast"}, {"speed_mps", 30.0}},
                      {{"name", "slow"}, {"speed_mps", 20.0}, {"vehicle", "/etc/hostname"}}};
   refusal("conditions[1].vehicle", c);
-  EXPECT_EQ(client->status(0).refused, 3);
+  // A measured irregularity file and a profile file are files too (the coordinator's case
+  // check would read them, and quoted a line of one in its error).
+  const nlohmann::json measured = {{"measured", {{"file", "/etc/passwd"}}}};
+  c = route_case();
+  c["track"] = {{"irregularities", measured}};
+  refusal("track.irregularities.measured.file", c);
+  c = route_case();
+  c["conditions"] = {{{"name", "fast"}, {"speed_mps", 30.0}},
+                     {{"name", "rough"}, {"speed_mps", 30.0}, {"irregularities", measured}}};
+  refusal("conditions[1].irregularities.measured.file", c);
+  c = route_case();
+  c["vehicle"] = {{"wheel", {{"profile", "/etc/passwd"}}}};
+  refusal("vehicle.wheel.profile", c);
+  c = route_case();
+  c["track"] = {{"rail", {{"profile", "../secret.csv"}}}};
+  refusal("track.rail.profile", c);
+  c = route_case();
+  c["conditions"] = {{{"name", "a"}, {"speed_mps", 30.0}},
+                     {{"name", "b"},
+                      {"speed_mps", 30.0},
+                      {"vehicle", {{"wheel", {{"profile", "/etc/hostname"}}}}}}};
+  refusal("conditions[1].vehicle.wheel.profile", c);
+  EXPECT_EQ(client->status(0).refused, 8);
   // The same case with its content in place is taken.
   EXPECT_GT(client->submit(one_job()).campaign, 0);
 }
