@@ -12,6 +12,7 @@ namespace tcopt::cli {
 /// exceptions to exit codes.
 // (registration functions are declared below, one per subcommand file)
 void register_contact_command(CLI::App& app, int& exit_code);
+void register_critical_speed_command(CLI::App& app, int& exit_code);
 
 /// `tcopt curve CASE.json --out DIR`: route geometry and traditional criteria.
 void register_curve_command(CLI::App& app, int& exit_code);

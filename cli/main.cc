@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   tcopt::cli::register_contact_command(app, exit_code);
   tcopt::cli::register_curve_command(app, exit_code);
   tcopt::cli::register_simulate_command(app, exit_code);
+  tcopt::cli::register_critical_speed_command(app, exit_code);
   tcopt::cli::register_coordinator_command(app, exit_code);
   tcopt::cli::register_worker_command(app, exit_code);
   tcopt::cli::register_keys_command(app, exit_code);
