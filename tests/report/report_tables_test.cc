@@ -21,11 +21,23 @@ using test_support::source_path;
 
 TEST(ReportPlan, SeedPlanListsTheFourFiguresAndTheirPublishedSets) {
   const ReportPlan plan = load_report_plan(source_path("cases/seed/report.json"));
-  ASSERT_EQ(plan.cases.size(), 4u);
+  // The four seed figures, then the three QF2 cases again on the initial curve's alignment
+  // (issue 30: what the seed's QF2 optimum gives up).
+  ASSERT_EQ(plan.cases.size(), 7u);
   EXPECT_EQ(plan.cases[0].figure, "Fig. 3");
   EXPECT_EQ(plan.cases[3].figure, "Fig. 6");
   EXPECT_EQ(plan.cases[3].content["optimisation"]["objective"], "QF7");
-  for (const auto& c : plan.cases) ASSERT_TRUE(c.published.has_value()) << c.name;
+  for (std::size_t i = 0; i < 4; ++i) ASSERT_TRUE(plan.cases[i].published) << plan.cases[i].name;
+  for (std::size_t i = 4; i < 7; ++i) {
+    const auto& c = plan.cases[i];
+    EXPECT_FALSE(c.published) << c.name;
+    EXPECT_EQ(c.name, plan.cases[i - 4].name + "-same-alignment");
+    EXPECT_TRUE(c.content["optimisation"].contains("same_alignment")) << c.name;
+    // Otherwise the same case: route, speed, objective and budget.
+    EXPECT_EQ(c.content["route"], plan.cases[i - 4].content["route"]) << c.name;
+    EXPECT_EQ(c.content["optimisation"]["optimiser"],
+              plan.cases[i - 4].content["optimisation"]["optimiser"]);
+  }
   EXPECT_EQ(plan.cases[1].published->terms, (std::vector<int>{7, 6, 5, 4}));
   EXPECT_EQ(plan.dynamics_case, "fig6-order9-qf7-tangent");
   ASSERT_EQ(plan.shape_curves.size(), 2u);
