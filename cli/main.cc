@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "common/sim/model_version.h"
 #include "common/util/input_error.h"
+#include "run/build_info.h"
 #include "source_revision.h"
 
 int main(int argc, char** argv) {
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("tcopt ") + TCOPT_VERSION + "\nsource " +
                                         TCOPT_SOURCE_REVISION + "\nmodel " +
                                         tcopt::sim::kModelVersion);
+  tcopt::cli::set_build_info(TCOPT_VERSION, TCOPT_SOURCE_REVISION);
   app.require_subcommand(1);
   int exit_code = 0;
   // Subcommands register themselves here, one line each.

@@ -10,6 +10,7 @@
 #include "optimise/optimum_report.h"
 #include "optimise/same_alignment.h"
 #include "optimise/shape_table.h"
+#include "run/build_info.h"
 #include "run/plot_runner.h"
 #include "run/simulation_output.h"
 
@@ -47,6 +48,7 @@ nlohmann::json optimum_report(const PreparedOptimisation& p, const RunRecord& r,
   nlohmann::json report =
       coordinator::optimum_json(reported, p.spec.settings, full_result, r.wall_time_s);
   report["case"] = p.parsed.name;
+  report["tcopt"] = build_info_json();
   report["coefficient_sharing"] = to_string(transitions.sharing());
   nlohmann::json sections = nlohmann::json::array();
   for (const auto& t : transitions.transitions()) sections.push_back(t.path);

@@ -11,6 +11,7 @@
 
 #include "common/util/csv_writer.h"
 #include "common/vehicle/state_layout.h"
+#include "run/build_info.h"
 #include "run/plot_runner.h"
 
 namespace tcopt::cli {
@@ -108,6 +109,7 @@ SimulationOutput write_simulation(const cases::Case& c, std::span<const double> 
   for (int i = 0; i < sim::kQualityFunctionCount; ++i) {
     qf[sim::quality_function_name(i)] = e.run.qf[static_cast<std::size_t>(i)];
   }
+  summary["tcopt"] = build_info_json();
   summary["qf"] = qf;
   summary["criteria"] = e.criteria;
   summary["solver"] = {{"steps", e.run.statistics.steps},
