@@ -55,7 +55,33 @@ struct Integrator::Impl {
   std::optional<double> t_stop;
   double last_step_end = 0.0;  // where the next step's polynomial begins, exactly
 
+  Clock::time_point advance_started{};  // when the current advance_to() began
+
   explicit Impl(OdeSystem& s) : system(s) {}
+
+  // What both advance_to() forms do first: the wall-clock deadline of this call, and the
+  // refusals (an earlier failure, a time not after the current one).
+  std::optional<AdvanceResult> begin_advance(double t_out_s) {
+    if (failed) return failure;
+    advance_started = Clock::now();
+    const auto remaining_wall = std::chrono::duration<double>(options.wall_clock_limit_s - wall_s);
+    deadline = advance_started + std::chrono::duration_cast<Clock::duration>(remaining_wall);
+    if (!(t_out_s > t)) {
+      return fail(RunStatus::kSolverFailed, "advance_to(" + std::to_string(t_out_s) +
+                                                ") is not after t = " + std::to_string(t));
+    }
+    return std::nullopt;
+  }
+  void end_advance() {
+    wall_s += std::chrono::duration<double>(Clock::now() - advance_started).count();
+  }
+  // A failure ends the integration: every later advance_to() returns it.
+  AdvanceResult fail(RunStatus status, std::string message) {
+    failed = true;
+    failure = AdvanceResult{status, std::move(message)};
+    end_advance();
+    return failure;
+  }
 
   ~Impl() {
     if (cvode != nullptr) CVodeFree(&cvode);
@@ -189,21 +215,10 @@ Integrator::~Integrator() = default;
 
 AdvanceResult Integrator::advance_to(double t_out_s) {
   Impl& d = *impl_;
-  if (d.failed) return d.failure;
-  const auto started = Clock::now();
-  const auto remaining_wall =
-      std::chrono::duration<double>(d.options.wall_clock_limit_s - d.wall_s);
-  d.deadline = started + std::chrono::duration_cast<Clock::duration>(remaining_wall);
+  if (const auto refused = d.begin_advance(t_out_s)) return *refused;
   const auto fail = [&](RunStatus status, std::string message) {
-    d.failed = true;
-    d.failure = AdvanceResult{status, std::move(message)};
-    d.wall_s += std::chrono::duration<double>(Clock::now() - started).count();
-    return d.failure;
+    return d.fail(status, std::move(message));
   };
-  if (!(t_out_s > d.t)) {
-    return fail(RunStatus::kSolverFailed, "advance_to(" + std::to_string(t_out_s) +
-                                              ") is not after t = " + std::to_string(d.t));
-  }
   const long long remaining_steps = d.options.max_steps - d.steps_taken();
   if (remaining_steps < 1) {
     return fail(RunStatus::kSolverFailed,
@@ -232,27 +247,16 @@ AdvanceResult Integrator::advance_to(double t_out_s) {
   if (!all_finite(N_VGetArrayPointer(d.y), d.n)) {
     return fail(RunStatus::kSolverFailed, "non-finite state at t = " + std::to_string(d.t));
   }
-  d.wall_s += std::chrono::duration<double>(Clock::now() - started).count();
+  d.end_advance();
   return {};
 }
 
 AdvanceResult Integrator::advance_to(double t_out_s, const StepObserver& on_step) {
   Impl& d = *impl_;
-  if (d.failed) return d.failure;
-  const auto started = Clock::now();
-  const auto remaining_wall =
-      std::chrono::duration<double>(d.options.wall_clock_limit_s - d.wall_s);
-  d.deadline = started + std::chrono::duration_cast<Clock::duration>(remaining_wall);
+  if (const auto refused = d.begin_advance(t_out_s)) return *refused;
   const auto fail = [&](RunStatus status, std::string message) {
-    d.failed = true;
-    d.failure = AdvanceResult{status, std::move(message)};
-    d.wall_s += std::chrono::duration<double>(Clock::now() - started).count();
-    return d.failure;
+    return d.fail(status, std::move(message));
   };
-  if (!(t_out_s > d.t)) {
-    return fail(RunStatus::kSolverFailed, "advance_to(" + std::to_string(t_out_s) +
-                                              ") is not after t = " + std::to_string(d.t));
-  }
   // The integrator's own time: its last step may have ended beyond the last output time.
   sunrealtype t_current = d.t;
   CVodeGetCurrentTime(d.cvode, &t_current);
@@ -305,7 +309,7 @@ AdvanceResult Integrator::advance_to(double t_out_s, const StepObserver& on_step
                 "CVodeGetDky failed at t = " + std::to_string(t_out_s) + " s");
   }
   d.t = t_out_s;
-  d.wall_s += std::chrono::duration<double>(Clock::now() - started).count();
+  d.end_advance();
   return {};
 }
 

@@ -18,14 +18,11 @@ double horner(const double* c, int degree, double x) {
   return v;
 }
 
-// The points in (a, b) where p changes sign, ascending, into `out`; returns their number.
-// p is monotone between consecutive extrema (the sign changes of p′, found the same way), so
-// each such piece holds at most one sign change, found by bisection to the last bit: the
-// result is a pure function of the coefficients and as smooth in them as the root itself.
-int sign_changes(const double* c, int degree, double a, double b, double* out) {
-  while (degree > 0 && c[degree] == 0.0) --degree;
-  if (degree == 0 || !(b > a)) return 0;
-  double edges[kMaxDegree + 1];
+int sign_changes(const double* c, int degree, double a, double b, double* out);
+
+// a, the extrema of p in (a, b) ascending, and b, into `edges` (degree + 1 entries at most);
+// returns their number. p is monotone between consecutive edges.
+int monotone_pieces(const double* c, int degree, double a, double b, double* edges) {
   int count = 0;
   edges[count++] = a;
   if (degree >= 2) {
@@ -34,6 +31,18 @@ int sign_changes(const double* c, int degree, double a, double b, double* out) {
     count += sign_changes(derivative, degree - 1, a, b, edges + 1);
   }
   edges[count++] = b;
+  return count;
+}
+
+// The points in (a, b) where p changes sign, ascending, into `out`; returns their number.
+// p is monotone between consecutive extrema (the sign changes of p′, found the same way), so
+// each such piece holds at most one sign change, found by bisection to the last bit: the
+// result is a pure function of the coefficients and as smooth in them as the root itself.
+int sign_changes(const double* c, int degree, double a, double b, double* out) {
+  while (degree > 0 && c[degree] == 0.0) --degree;
+  if (degree == 0 || !(b > a)) return 0;
+  double edges[kMaxDegree + 1];
+  const int count = monotone_pieces(c, degree, a, b, edges);
   int roots = 0;
   for (int i = 0; i + 1 < count; ++i) {
     double lo = edges[i], hi = edges[i + 1];
@@ -150,14 +159,7 @@ double total_variation(std::span<const double> c, double a, double b) {
   const int degree = checked_degree(c);
   if (!(b > a)) return 0.0;
   double edges[kMaxDegree + 2];
-  int count = 0;
-  edges[count++] = a;
-  if (degree >= 2) {
-    double derivative[kMaxDegree];
-    for (int k = 1; k <= degree; ++k) derivative[k - 1] = k * c[k];
-    count += sign_changes(derivative, degree - 1, a, b, edges + 1);
-  }
-  edges[count++] = b;
+  const int count = monotone_pieces(c.data(), degree, a, b, edges);
   double sum = 0.0;
   for (int i = 0; i + 1 < count; ++i) {
     sum += std::abs(horner(c.data(), degree, edges[i + 1]) - horner(c.data(), degree, edges[i]));
