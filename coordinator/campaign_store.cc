@@ -7,6 +7,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -14,6 +15,7 @@
 #include "common/util/input_error.h"
 #include "coordinator/optimisation_store.h"
 #include "coordinator/sqlite_statement.h"
+#include "coordinator/store_lock.h"
 #include "proto/case_hash.h"
 #include "proto/codec.h"
 #include "proto/printable.h"
@@ -146,6 +148,9 @@ proto::Outcome StoredResult::outcome() const {
 }
 
 struct CampaignStore::Impl {
+  /// Held from before the database is opened until after it is closed (declared first, so
+  /// destroyed last).
+  std::optional<StoreLock> lock;
   sqlite3* db = nullptr;
   std::string model_version;
   std::int64_t last_seq = 0;
@@ -241,13 +246,16 @@ CampaignStore::CampaignStore(const std::filesystem::path& directory, std::string
     : impl_(std::make_unique<Impl>()) {
   impl_->model_version = std::move(model_version);
   std::filesystem::create_directories(directory);
+  // Before the database is touched: a second coordinator is refused with the first one named,
+  // instead of both dispatching the same queue (coordinator/store_lock.h).
+  impl_->lock.emplace(directory);
   const std::string path = (directory / "campaign.sqlite").string();
   if (sqlite3_open_v2(path.c_str(), &impl_->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
                       nullptr) != SQLITE_OK) {
     throw StoreError("campaign store: cannot open " + path + ": " + sqlite3_errmsg(impl_->db));
   }
-  // A second process on the same store would break "only the coordinator writes": wait a
-  // little for a lock, then fail loudly.
+  // Only this coordinator writes (the lock above); readers such as a results script may hold
+  // SQLite's own lock for a moment.
   sqlite3_busy_timeout(impl_->db, 2000);
   // Before anything is written, the journal mode included: a store this code does not know is
   // left as it was found.
