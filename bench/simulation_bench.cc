@@ -3,10 +3,14 @@
 // evaluates them (sim::evaluate, what evaluation/'s SimulationEvaluator calls), with the
 // contact geometry shared between jobs and built afresh for each; and a sweep of 20 seed-route
 // jobs with different coefficients in one process, as one worker runs an optimiser's jobs.
-// Report the medians of the repetitions (5 here); the first repetition of a shared-geometry
-// run builds the geometry. Uses only interfaces that main at 97c2ded has too, so the same
-// file measures a previous build beside the new one (docs/model.md Sec. 9). Where the time
-// goes: bench/time_split.py.
+// The seed route on irregular track (cases/paper-route-irregular.json: ERRI low, seed 1,
+// 3-70 m), all four quantities and each of alignment and level alone, over the whole route
+// and with the car body stopping at 145 m (the leading wheelset at 149 m, before the circle), with
+// the solver's error-test failures and Jacobians (docs/model.md Sec. 11, "What it costs"). Report
+// the medians of the repetitions (5 here); the first repetition of a shared-geometry run builds the
+// geometry. Uses only interfaces that main at 97c2ded has too, so the same file measures a previous
+// build beside the new one (docs/model.md Sec. 9). Where the time goes: bench/time_split.py.
+#include <optional>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -14,6 +18,7 @@
 #include "common/case/case.h"
 #include "common/sim/evaluate.h"
 #include "common/sim/simulation.h"
+#include "common/track/irregularities.h"
 #include "common/track/route.h"
 #include "common/vehicle/track_route_geometry.h"
 
@@ -41,6 +46,61 @@ void BM_SeedRouteSimulation(benchmark::State& state) {
   state.counters["ok"] = e.run.status == tcopt::sim::RunStatus::kOk ? 1.0 : 0.0;
 }
 BENCHMARK(BM_SeedRouteSimulation)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
+
+// Which irregularities of the irregular seed route run, and how far.
+enum class IrregularQuantities { kAll, kAlignmentOnly, kLevelOnly };
+
+tcopt::cases::Case irregular_seed_route(IrregularQuantities which, std::optional<double> end_m) {
+  tcopt::cases::Case c =
+      tcopt::cases::load_case(TCOPT_SOURCE_DIR "/cases/paper-route-irregular.json");
+  auto& spec = std::get<tcopt::track::SyntheticIrregularitySpec>(c.track.irregularities->source);
+  using Q = tcopt::track::IrregularityQuantity;
+  if (which != IrregularQuantities::kAll) {
+    spec.quantities = {false, false, false, false};
+    const Q on = which == IrregularQuantities::kAlignmentOnly ? Q::kAlignment : Q::kLevel;
+    spec.quantities[static_cast<std::size_t>(on)] = true;
+  }
+  c.simulation.end_m = end_m;
+  return c;
+}
+
+// One simulation per iteration; the CPU time column is what the performance goal counts
+// (issue 29: the irregular seed route <= 0.15 s CPU per simulation).
+void BM_IrregularSeedRoute(benchmark::State& state, IrregularQuantities which,
+                           std::optional<double> end_m) {
+  const tcopt::cases::Case c = irregular_seed_route(which, end_m);
+  tcopt::sim::Evaluation e;
+  for (auto _ : state) {
+    e = tcopt::sim::evaluate(c, {});
+    benchmark::DoNotOptimize(e.run.qf);
+  }
+  const tcopt::sim::IntegratorStatistics& st = e.run.statistics;
+  state.counters["steps"] = static_cast<double>(st.steps);
+  state.counters["error_test_failures"] = static_cast<double>(st.error_test_failures);
+  state.counters["convergence_failures"] = static_cast<double>(st.convergence_failures);
+  state.counters["jacobians"] = static_cast<double>(st.jacobian_evaluations);
+  state.counters["rhs_evaluations"] = static_cast<double>(st.rhs_evaluations);
+  state.counters["max_y_over_q"] = e.run.max_y_over_q;
+  state.counters["ok"] = e.run.status == tcopt::sim::RunStatus::kOk ? 1.0 : 0.0;
+}
+BENCHMARK_CAPTURE(BM_IrregularSeedRoute, erri_low_all, IrregularQuantities::kAll, std::nullopt)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5);
+BENCHMARK_CAPTURE(BM_IrregularSeedRoute, erri_low_alignment, IrregularQuantities::kAlignmentOnly,
+                  std::nullopt)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5);
+BENCHMARK_CAPTURE(BM_IrregularSeedRoute, erri_low_level, IrregularQuantities::kLevelOnly,
+                  std::nullopt)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5);
+BENCHMARK_CAPTURE(BM_IrregularSeedRoute, erri_low_all_first_145m, IrregularQuantities::kAll, 145.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5);
 
 tcopt::cases::Case two_metre_job(double start_m) {
   tcopt::cases::Case c = seed_route();
