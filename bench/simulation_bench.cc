@@ -5,11 +5,12 @@
 // jobs with different coefficients in one process, as one worker runs an optimiser's jobs.
 // The seed route on irregular track (cases/paper-route-irregular.json: ERRI low, seed 1,
 // 3-70 m), all four quantities and each of alignment and level alone, over the whole route
-// and with the car body stopping at 145 m (the leading wheelset at 149 m, before the circle), with
-// the solver's error-test failures and Jacobians (docs/model.md Sec. 11, "What it costs"). Report
-// the medians of the repetitions (5 here); the first repetition of a shared-geometry run builds the
-// geometry. Uses only interfaces that main at 97c2ded has too, so the same file measures a previous
-// build beside the new one (docs/model.md Sec. 9). Where the time goes: bench/time_split.py.
+// and with the car body stopping at 145 m (the leading wheelset at 149 m, 3.5 m before the circle),
+// with the solver's error-test failures and Jacobians (docs/model.md Sec. 11, "What it costs").
+// Report the medians of the repetitions (5 here); the first repetition of a shared-geometry run
+// builds the geometry. Uses only interfaces that main at 97c2ded has too, so the same file measures
+// a previous build beside the new one (docs/model.md Sec. 9). Where the time goes:
+// bench/time_split.py.
 #include <optional>
 #include <vector>
 
