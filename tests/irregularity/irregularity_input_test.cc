@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "common/case/case.h"
 #include "common/case/case_file.h"
@@ -69,10 +70,19 @@ TEST(IrregularityInput, SyntheticSpectraAndBandsAreRead) {
   EXPECT_FALSE(s.quantities[1]);
   EXPECT_FALSE(s.quantities[2]);
   EXPECT_TRUE(s.quantities[3]);
-  // The shipped example parses.
-  const cases::Case example =
-      cases::load_case(test_support::source_path("cases/paper-route-irregular.json"));
-  EXPECT_TRUE(example.track.irregularities);
+  // The shipped examples parse: the seed route on ERRI low and on ERRI high (levels 0, 1).
+  const std::pair<const char*, int> shipped[] = {{"cases/paper-route-irregular.json", 0},
+                                                 {"cases/paper-route-irregular-high.json", 1}};
+  for (const auto& [file, level] : shipped) {
+    const cases::Case example = cases::load_case(test_support::source_path(file));
+    ASSERT_TRUE(example.track.irregularities) << file;
+    const auto* shipped_spec =
+        std::get_if<track::SyntheticIrregularitySpec>(&example.track.irregularities->source);
+    ASSERT_NE(shipped_spec, nullptr) << file;
+    EXPECT_EQ(shipped_spec->spectrum.family, track::SpectrumFamily::kErriB176) << file;
+    EXPECT_EQ(shipped_spec->spectrum.level, level) << file;
+    EXPECT_EQ(shipped_spec->seed, 1u) << file;
+  }
 }
 
 TEST(IrregularityInput, BadSyntheticSettingsNameTheirField) {
