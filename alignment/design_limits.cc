@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <stdexcept>
 
 #include "common/track/criteria.h"
 #include "common/util/csv_writer.h"
@@ -72,6 +73,15 @@ int index_of(const std::string& quantity) {
   return -1;
 }
 
+/// Every quantity's signed value at one point, SI, in the order of quantities().
+std::array<double, 8> values_at(const track::TrackPoint& p, double speed, double gravity,
+                                double two_b) {
+  const track::CriteriaPoint c = track::criteria_at(p, speed, gravity);
+  return {
+      p.h, two_b * c.a / gravity, p.dh_ds, speed * p.dh_ds, two_b * c.jerk / gravity, c.a, c.jerk,
+      c.f};
+}
+
 Maxima route_maxima(const track::Route& route, double speed, double gravity, double step) {
   Maxima m;
   const double two_b = route.rail_head_distance();
@@ -81,15 +91,8 @@ Maxima route_maxima(const track::Route& route, double speed, double gravity, dou
     for (int j = 0; j <= n; ++j) {
       const double s = s0 + len * j / n;
       const track::TrackPoint p = route.at_in_section(sec, s, track::PositionMode::kSkip);
-      const track::CriteriaPoint c = track::criteria_at(p, speed, gravity);
-      m.update(0, p.h, s);
-      m.update(1, two_b * c.a / gravity, s);
-      m.update(2, p.dh_ds, s);
-      m.update(3, speed * p.dh_ds, s);
-      m.update(4, two_b * c.jerk / gravity, s);
-      m.update(5, c.a, s);
-      m.update(6, c.jerk, s);
-      m.update(7, c.f, s);
+      const std::array<double, 8> v = values_at(p, speed, gravity, two_b);
+      for (int q = 0; q < 8; ++q) m.update(q, v[q], s);
     }
   }
   return m;
@@ -164,6 +167,35 @@ DesignLimits load_design_limits(const std::string& path) {
     if (e.field().rfind(path, 0) == 0) throw;
     throw InputError(path + ": " + e.field(), std::string(e.what()).substr(e.field().size() + 2));
   }
+}
+
+bool depends_on_speed(const std::string& quantity) {
+  const QuantityInfo* q = find_quantity(quantity);
+  if (!q) throw std::invalid_argument("depends_on_speed: unknown quantity " + quantity);
+  return q->speed_dependent;
+}
+
+double quantity_at(const std::string& quantity, const track::TrackPoint& p, double speed,
+                   double gravity, double rail_head_distance) {
+  const int q = index_of(quantity);
+  if (q < 0) throw std::invalid_argument("quantity_at: unknown quantity " + quantity);
+  return std::abs(values_at(p, speed, gravity, rail_head_distance)[q]);
+}
+
+double section_maximum(const track::Route& route, int section, const std::string& quantity,
+                       double speed, double gravity, double step) {
+  const int q = index_of(quantity);
+  if (q < 0) throw std::invalid_argument("section_maximum: unknown quantity " + quantity);
+  const double s0 = route.section_begin(section), len = route.section_length(section);
+  const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+  double largest = 0.0;
+  for (int j = 0; j <= n; ++j) {
+    const track::TrackPoint p =
+        route.at_in_section(section, s0 + len * j / n, track::PositionMode::kSkip);
+    largest =
+        std::max(largest, std::abs(values_at(p, speed, gravity, route.rail_head_distance())[q]));
+  }
+  return largest;
 }
 
 const DesignLimits& default_design_limits() {

@@ -50,6 +50,21 @@ DesignLimits load_design_limits(const std::string& path);
 /// The shipped cases/design-limits.json, compiled in.
 const DesignLimits& default_design_limits();
 
+/// Whether `quantity` (one of the quantities above) depends on the train's speed: every one
+/// but cant and cant_gradient. Throws std::invalid_argument for an unknown quantity.
+bool depends_on_speed(const std::string& quantity);
+
+/// |quantity| at one point of a route, SI, for a train at `speed` (m/s) with gravity g (m/s^2)
+/// and rail-head distance 2b (m). Throws std::invalid_argument for an unknown quantity.
+double quantity_at(const std::string& quantity, const track::TrackPoint& p, double speed,
+                   double gravity, double rail_head_distance);
+
+/// Largest |quantity| (SI) over one section of the route, on the grid check_design_limits
+/// uses (at most `step` m, both section ends). Throws std::invalid_argument for an unknown
+/// quantity.
+double section_maximum(const track::Route& route, int section, const std::string& quantity,
+                       double speed, double gravity, double step);
+
 /// One limit checked on one route (for a speed-dependent quantity, at one speed).
 struct LimitCheckResult {
   DesignLimit limit;

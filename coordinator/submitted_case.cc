@@ -57,6 +57,11 @@ void require_self_contained(const nlohmann::json& case_content) {
   }
   require_built_in_profile(member(case_content, "vehicle"), "wheel", "S1002", "vehicle");
   require_built_in_profile(member(case_content, "track"), "rail", "60E1", "track");
+  if (const nlohmann::json* optimisation = member(case_content, "optimisation")) {
+    if (const nlohmann::json* limits = member(*optimisation, "design_limits")) {
+      require_content(*limits, "file", "optimisation.design_limits.file");
+    }
+  }
   const nlohmann::json* conditions = member(case_content, "conditions");
   if (!conditions || !conditions->is_array()) return;
   for (std::size_t i = 0; i < conditions->size(); ++i) {

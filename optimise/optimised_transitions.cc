@@ -145,6 +145,16 @@ track::RouteSpec OptimisedTransitions::route_with(const track::RouteSpec& route,
   return out;
 }
 
+track::RouteSpec OptimisedTransitions::simulated_route(const track::RouteSpec& route,
+                                                       const std::vector<double>& x) const {
+  track::RouteSpec out = route_with(route, x);
+  for (const Transition& tr : transitions_) {
+    out.sections[static_cast<std::size_t>(tr.section)].shape.polynomial.out_of_range =
+        track::OutOfRangePolicy::kTrim;
+  }
+  return out;
+}
+
 nlohmann::json OptimisedTransitions::case_with(const nlohmann::json& case_content,
                                                const std::vector<double>& x) const {
   nlohmann::json out = case_content;
@@ -183,12 +193,7 @@ std::vector<CoefficientConstraint> OptimisedTransitions::end_offset_constraints(
     const int section = transitions_[t].section;
     const std::string prefix = transitions_.size() > 1 ? "T" + std::to_string(t + 1) + "." : "";
     auto y_end = [self = *this, route, section](const std::vector<double>& x) {
-      track::RouteSpec spec = self.route_with(route, x);
-      for (const Transition& tr : self.transitions_) {  // measured trimmed, as simulated
-        spec.sections[static_cast<std::size_t>(tr.section)].shape.polynomial.out_of_range =
-            track::OutOfRangePolicy::kTrim;
-      }
-      const track::Route r(spec);
+      const track::Route r(self.simulated_route(route, x));  // measured as simulated
       // y_end is negative for a right-hand curve; the limits speak of the offset's size.
       return std::abs(track::transition_geometry(r, section).y_end);
     };

@@ -64,6 +64,10 @@ class OptimisedTransitions {
 
   /// `route` (the route these transitions were found in) with x's A'_i in each transition.
   track::RouteSpec route_with(const track::RouteSpec& route, const std::vector<double>& x) const;
+  /// route_with(route, x) with every optimised transition trimmed (OutOfRangePolicy::kTrim),
+  /// as the simulation treats it: the curves the geometric constraints measure.
+  track::RouteSpec simulated_route(const track::RouteSpec& route,
+                                   const std::vector<double>& x) const;
   /// A case's JSON content with x's A'_i written into each transition's "coefficients".
   nlohmann::json case_with(const nlohmann::json& case_content, const std::vector<double>& x) const;
 

@@ -236,6 +236,10 @@ OptimisationSpec parse_optimisation_section(JsonReader& r) {
     validate(tolerances, r.field("same_alignment"));
     spec.same_alignment = tolerances;
   }
+  if (r.has("design_limits")) {
+    spec.design_limits =
+        parse_design_limit_hold(r.value("design_limits"), r.field("design_limits"));
+  }
   if (r.has("coefficient_sharing")) {
     const std::string sharing = r.string("coefficient_sharing");
     if (sharing == "shared") {

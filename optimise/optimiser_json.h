@@ -9,6 +9,7 @@
 
 #include "common/util/json_reader.h"
 #include "optimise/condition_aggregate.h"
+#include "optimise/design_limit_hold.h"
 #include "optimise/objective.h"
 #include "optimise/optimised_transitions.h"
 #include "optimise/optimiser_settings.h"
@@ -46,6 +47,9 @@ std::vector<ValueLimit> parse_value_limits(const nlohmann::json& value, const st
 ///    "y_end_m": {"lower": 0.5, "upper": 0.8, "scale": 0.01},   (optional: bounds on y(L))
 ///    "same_alignment": {"end_angle_mrad": 0.1, "shift_mm": 10, "centre_station_mm": 50},
 ///                                        (optional, each key too: the initial curve's circle)
+///    "design_limits": {"hold": ["ebo-cant-gradient"]},
+///                                        (optional: design limits held as constraints;
+///                                         optimise/design_limit_hold.h)
 ///    "coefficient_sharing": "shared",    (or "separate": each transition its own A'_i)
 ///    "aggregate": "weighted_sum",        (or "max", "quantile", "cvar"; a case with
 ///                                         "conditions" only)
@@ -69,6 +73,9 @@ struct OptimisationSpec {
   /// How far every optimised transition's circle may move from the initial curve's, when
   /// switched on.
   std::optional<SameAlignmentTolerances> same_alignment;
+  /// The design limits held as constraints, when switched on (without: the shipped set is
+  /// only checked, in optimum.json).
+  std::optional<DesignLimitHold> design_limits;
   /// Whether the route's polynomial transitions share one coefficient vector.
   CoefficientSharing sharing = CoefficientSharing::kShared;
   /// How a case's operating conditions make one value per QF ("aggregate" and

@@ -5,6 +5,7 @@
 #include "common/case/conditions.h"
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
+#include "optimise/design_limit_terms.h"
 
 namespace tcopt::coordinator {
 namespace {
@@ -85,7 +86,14 @@ PreparedOptimisation prepare_optimisation(const nlohmann::json& root, const std:
     SameAlignmentTerms terms = same_alignment(
         *p.transitions, p.parsed.route, *p.spec.same_alignment, "optimisation.same_alignment");
     for (auto& k : terms.constraints) p.problem.coefficient_constraints.push_back(std::move(k));
-    p.problem.coefficient_values = std::move(terms.values);
+    for (auto& v : terms.values) p.problem.coefficient_values.push_back(std::move(v));
+  }
+  if (p.spec.design_limits) {
+    DesignLimitTerms terms =
+        design_limit_terms(*p.transitions, p.parsed.route, design_limit_speeds(p.parsed),
+                           p.parsed.gravity, *p.spec.design_limits, "optimisation.design_limits");
+    for (auto& k : terms.constraints) p.problem.coefficient_constraints.push_back(std::move(k));
+    for (auto& v : terms.values) p.problem.coefficient_values.push_back(std::move(v));
   }
   p.problem.validate(p.spec.settings.algorithm);
   p.spec.settings.validate();

@@ -71,6 +71,12 @@ CaseOutcome read_case_outcome(const std::filesystem::path& run_directory) {
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(optimum_path + ": " + e.what());
   }
+  if (const auto limits = j.find("design_limits"); limits != j.end()) {
+    o.initial_limits = read_design_limit_checks(limits->value("initial", nlohmann::json::array()),
+                                                optimum_path + ": design_limits.initial");
+    o.optimum_limits = read_design_limit_checks(limits->value("optimum", nlohmann::json::array()),
+                                                optimum_path + ": design_limits.optimum");
+  }
 
   const CsvTable steps = read_csv_table((run_directory / "steps.csv").string());
   for (std::size_t r = 0; r < steps.rows.size(); ++r) {

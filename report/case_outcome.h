@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "report/design_limit_table.h"
+
 namespace tcopt::coordinator::report {
 
 /// One evaluated point of an optimisation as `tcopt optimise` records it.
@@ -35,6 +37,10 @@ struct CaseOutcome {
   /// case and the run's gap to it in %, each nullopt when not recorded.
   std::optional<double> best_known;
   std::optional<double> best_known_gap_percent;
+  /// optimum.json's design-limit checks of the initial curve and of the optimum (empty when
+  /// it records none).
+  std::vector<DesignLimitCheck> initial_limits;
+  std::vector<DesignLimitCheck> optimum_limits;
 
   /// 100 (f_initial - f_optimum) / |f_initial|; nullopt when either is unusable or f = 0.
   std::optional<double> improvement_percent() const;

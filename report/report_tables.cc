@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/util/input_error.h"
+#include "report/design_limit_table.h"
 
 namespace tcopt::coordinator::report {
 namespace {
@@ -242,6 +243,26 @@ std::string classic_criteria_table(const ReportData& d) {
   return values_table(classic_rows(d), {names.begin(), names.end()}, "family");
 }
 
+/// Every distinct initial curve of the plan's cases (the first case with it names it), then
+/// every case's optimum.
+std::string design_limit_checks(const ReportData& d) {
+  std::vector<LimitCurve> curves;
+  std::vector<const std::vector<double>*> initials;
+  for (std::size_t i = 0; i < d.outcomes.size(); ++i) {
+    const CaseOutcome& o = d.outcomes[i];
+    bool seen = false;
+    for (const auto* c : initials) seen = seen || *c == o.initial.coefficients;
+    if (seen) continue;
+    initials.push_back(&o.initial.coefficients);
+    curves.push_back({"initial, " + figure_of(d.plan->cases[i]), &o.initial_limits});
+  }
+  for (std::size_t i = 0; i < d.outcomes.size(); ++i) {
+    curves.push_back({"optimum, " + figure_of(d.plan->cases[i]), &d.outcomes[i].optimum_limits});
+  }
+  const std::string table = design_limit_table(curves);
+  return table.empty() ? "(no optimisation recorded design-limit checks)\n" : table;
+}
+
 }  // namespace
 
 std::string format_value(double value, int digits) {
@@ -272,7 +293,8 @@ std::map<std::string, std::string> report_blocks(const ReportData& d) {
       {"published_table", published_table(d)},
       {"published_values_table", published_values_table(d)},
       {"classic_qf_table", values_table(classic_rows(d), qf_names(), "family")},
-      {"classic_criteria_table", classic_criteria_table(d)}};
+      {"classic_criteria_table", classic_criteria_table(d)},
+      {"design_limit_checks", design_limit_checks(d)}};
   for (const ConditionStudySection& s : condition_study_sections()) {
     const auto it = d.condition_studies.find(s.name);
     blocks[s.name] = it == d.condition_studies.end() || it->second.empty() ? s.absent : it->second;
@@ -281,10 +303,12 @@ std::map<std::string, std::string> report_blocks(const ReportData& d) {
 }
 
 std::vector<std::string> report_block_names() {
-  std::vector<std::string> names = {
-      "provenance",       "cases_table",           "coefficients_table", "case_sections",
-      "shapes_figure",    "dynamics_figures",      "published_table",    "published_values_table",
-      "classic_qf_table", "classic_criteria_table"};
+  std::vector<std::string> names = {"provenance",         "cases_table",
+                                    "coefficients_table", "case_sections",
+                                    "shapes_figure",      "dynamics_figures",
+                                    "published_table",    "published_values_table",
+                                    "classic_qf_table",   "classic_criteria_table",
+                                    "design_limit_checks"};
   for (const ConditionStudySection& s : condition_study_sections()) names.push_back(s.name);
   return names;
 }

@@ -32,7 +32,7 @@ std::string format_percent(const std::optional<double>& percent);
 
 /// The generated Markdown blocks by placeholder name: provenance, cases_table,
 /// coefficients_table, case_sections, shapes_figure, dynamics_figures, published_table,
-/// published_values_table, classic_qf_table, classic_criteria_table.
+/// published_values_table, classic_qf_table, classic_criteria_table, design_limit_checks.
 std::map<std::string, std::string> report_blocks(const ReportData& data);
 
 /// The names report_blocks() fills, for checking a template before anything is run.

@@ -7,6 +7,7 @@
 
 #include "alignment/alignment_files.h"
 #include "common/sim/model_version.h"
+#include "optimise/design_limit_terms.h"
 #include "optimise/optimum_report.h"
 #include "optimise/same_alignment.h"
 #include "optimise/shape_table.h"
@@ -61,6 +62,12 @@ nlohmann::json optimum_report(const PreparedOptimisation& p, const RunRecord& r,
     report["same_alignment"] =
         coordinator::same_alignment_json(transitions, p.parsed.route, *p.spec.same_alignment);
   }
+  // Every design limit of the case's set (the shipped one without "design_limits") on the
+  // initial curve and the optimum, held or not: what a designer checks the curve against.
+  report["design_limits"] = coordinator::design_limits_json(
+      transitions, p.parsed.route, coordinator::design_limit_speeds(p.parsed), p.parsed.gravity,
+      p.spec.design_limits.value_or(coordinator::default_design_limit_hold()),
+      result.initial.coefficients, result.best.coefficients);
   // How busy the optimisation kept the service: the workers' evaluation seconds over
   // worker slots x wall time (results from the store cost none).
   report["service"] = {{"worker_slots", r.worker_slots},

@@ -8,6 +8,36 @@
 #include "common/util/json_reader.h"
 
 namespace tcopt::cases {
+namespace {
+
+/// "optimisation.design_limits.file" (a limits file, docs/alignment-export.md) becomes the
+/// file's "limits", which the optimiser reads as the inline set.
+void inline_design_limits_file(nlohmann::json& root, const std::string& base_directory) {
+  auto optimisation = root.find("optimisation");
+  if (optimisation == root.end() || !optimisation->is_object()) return;
+  auto limits = optimisation->find("design_limits");
+  if (limits == optimisation->end() || !limits->is_object()) return;
+  auto file = limits->find("file");
+  if (file == limits->end() || !file->is_string()) return;
+  const std::string field = "optimisation.design_limits.file";
+  if (limits->contains("limits")) {
+    throw InputError(field, "and \"limits\" both give the set: give one of them");
+  }
+  const std::filesystem::path path = resolve_relative(file->get<std::string>(), base_directory);
+  nlohmann::json content;
+  try {
+    content = read_json_file(path.string());
+  } catch (const InputError& e) {
+    throw InputError(field, std::string("names a limits file that cannot be used: ") + e.what());
+  }
+  if (!content.is_object() || !content.contains("limits")) {
+    throw InputError(field, "names " + path.string() + ", which has no \"limits\" array");
+  }
+  (*limits)["limits"] = content["limits"];
+  limits->erase("file");
+}
+
+}  // namespace
 
 nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_directory) {
   if (!root.is_object()) return root;  // parse_case names the problem
@@ -54,6 +84,7 @@ nlohmann::json self_contained_case(nlohmann::json root, const std::string& base_
       }
     }
   }
+  inline_design_limits_file(root, base_directory);
   return root;
 }
 

@@ -11,7 +11,8 @@ namespace tcopt::cases {
 /// ("track.irregularities.measured.file", relative to the track file's folder, or the case's
 /// for an inline track) by its samples. The case then means the same on every worker whatever its
 /// working directory, and its content hash changes when a parameter file does, so the store
-/// never answers a job with results of other parameters. Throws InputError naming the field
+/// never answers a job with results of other parameters. A limits file the optimisation
+/// section names ("optimisation.design_limits.file") becomes its "limits" array. Throws InputError naming the field
 /// when a referenced file cannot be read or is not JSON.
 nlohmann::json read_self_contained_case(const std::string& path);
 

@@ -4,7 +4,7 @@ documented direction of dependencies (README, "Layout"; docs/architecture.md):
 
     cli -> coordinator / report -> run -> client -> optimise -> evaluation -> proto -> common
     worker -> evaluation; coordinator, worker, client -> transport -> proto
-    run, report, cli -> alignment -> common
+    optimise (and so coordinator, client), run, report, cli -> alignment -> common
 
 common/ includes no networking; the optimisers include neither the coordinator nor the
 client; nothing but cli/ (and the tests) includes the report.
@@ -24,9 +24,9 @@ ALLOWED = {
     "transport": {"proto", "common"},
     "evaluation": {"proto", "common"},
     "worker": {"evaluation", "transport", "proto", "common"},
-    "optimise": {"evaluation", "proto", "common"},
-    "coordinator": {"optimise", "evaluation", "transport", "proto", "common"},
-    "client": {"optimise", "evaluation", "transport", "proto", "common"},
+    "optimise": {"alignment", "evaluation", "proto", "common"},
+    "coordinator": {"alignment", "optimise", "evaluation", "transport", "proto", "common"},
+    "client": {"alignment", "optimise", "evaluation", "transport", "proto", "common"},
     "run": {"alignment", "client", "optimise", "evaluation", "transport", "proto", "common"},
     "report": {"alignment", "run", "client", "optimise", "evaluation", "transport", "proto", "common"},
     "cli": {"alignment", "coordinator", "report", "run", "client", "optimise", "evaluation", "worker",

@@ -62,5 +62,35 @@ TEST(CaseFile, MissingParameterFileNamesTheField) {
   }
 }
 
+// A limits file named by the optimisation section travels as its "limits" array.
+TEST(CaseFile, ADesignLimitsFileBecomesItsLimits) {
+  const auto dir = fresh_dir("case_file_limits");
+  std::filesystem::copy_file(source_path("cases/design-limits.json"), dir / "limits.json");
+  nlohmann::json c = read_json_file(source_path("cases/paper-route.json"));
+  c["optimisation"] = {{"objective", "QF7"},
+                       {"design_limits", {{"file", "limits.json"}, {"hold", {"ebo-cant"}}}}};
+  const nlohmann::json inlined = self_contained_case(c, dir.string());
+  const nlohmann::json& limits = inlined.at("optimisation").at("design_limits");
+  EXPECT_FALSE(limits.contains("file"));
+  EXPECT_EQ(limits.at("limits"),
+            read_json_file(source_path("cases/design-limits.json")).at("limits"));
+  EXPECT_EQ(limits.at("hold"), nlohmann::json::array({"ebo-cant"}));
+  const auto refused = [&](nlohmann::json design_limits) {
+    c["optimisation"]["design_limits"] = std::move(design_limits);
+    try {
+      self_contained_case(c, dir.string());
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refused({{"file", "no-such-limits.json"}, {"hold", {"ebo-cant"}}}),
+            "optimisation.design_limits.file");
+  EXPECT_EQ(refused({{"file", "limits.json"}, {"limits", nlohmann::json::array()}}),
+            "optimisation.design_limits.file");
+  std::ofstream(dir / "not-limits.json") << R"({"name": "x"})";
+  EXPECT_EQ(refused({{"file", "not-limits.json"}}), "optimisation.design_limits.file");
+}
+
 }  // namespace
 }  // namespace tcopt::cases

@@ -75,7 +75,12 @@ TEST(Refusal, ASubmittedCaseNamingAFileIsRefused) {
                       {"speed_mps", 30.0},
                       {"vehicle", {{"wheel", {{"profile", "/etc/hostname"}}}}}}};
   refusal("conditions[1].vehicle.wheel.profile", c);
-  EXPECT_EQ(client->status(0).refused, 8);
+  // A design-limits file the optimisation section names.
+  c = route_case();
+  c["optimisation"] = {{"objective", "QF7"},
+                       {"design_limits", {{"file", "/etc/passwd"}, {"hold", {"ebo-cant"}}}}};
+  refusal("optimisation.design_limits.file", c);
+  EXPECT_EQ(client->status(0).refused, 9);
   // The same case with its content in place is taken.
   EXPECT_GT(client->submit(one_job()).campaign, 0);
 }
