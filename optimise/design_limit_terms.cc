@@ -108,7 +108,7 @@ DesignLimitTerms design_limit_terms(const OptimisedTransitions& transitions,
                                     const track::RouteSpec& route,
                                     const std::vector<alignment::SpeedCondition>& speeds,
                                     double gravity, const DesignLimitHold& hold,
-                                    const std::string& path) {
+                                    double feasibility_tolerance, const std::string& path) {
   const track::Route initial(route);
   const std::vector<int> free = free_sections(transitions);
   DesignLimitTerms terms;
@@ -143,11 +143,12 @@ DesignLimitTerms design_limit_terms(const OptimisedTransitions& transitions,
                               [measured, unit_si](const std::vector<double>& x) {
                                 return largest(*measured, x) / unit_si;
                               }});
+      const double bound_si = limit->max_si - feasibility_tolerance * unit_si;
       terms.constraints.push_back({limit->id + ": " + limit->quantity +
                                        " <= " + format_number(limit->max) + " " + limit->unit +
                                        speed_text(measured->speed),
-                                   [measured](const std::vector<double>& x) {
-                                     return largest(*measured, x) - measured->limit.max_si;
+                                   [measured, bound_si](const std::vector<double>& x) {
+                                     return largest(*measured, x) - bound_si;
                                    },
                                    unit_si});
     }

@@ -23,8 +23,10 @@ std::vector<alignment::SpeedCondition> design_limit_speeds(const cases::Case& c)
 
 /// What the moving penalty keeps and what the log records.
 struct DesignLimitTerms {
-  /// One per held limit and speed: "largest value - limit <= 0", SI, a violation counted in
-  /// the limit's own unit (1 mm/m for a limit in mm/m).
+  /// One per held limit and speed: "largest value - limit + tolerance <= 0", SI, a violation
+  /// counted in the limit's own unit (1 mm/m for a limit in mm/m), tightened by the penalty's
+  /// feasibility tolerance in that unit, so that a point the penalty accepts as feasible
+  /// meets the limit itself.
   std::vector<CoefficientConstraint> constraints;
   /// One per held limit and speed: the curve's largest value in the limit's unit,
   /// "<id>_max_<unit>" ("ebo-cant-gradient_max_mm_per_m"; "<id>.<condition>_max_<unit>" for a
@@ -42,7 +44,7 @@ DesignLimitTerms design_limit_terms(const OptimisedTransitions& transitions,
                                     const track::RouteSpec& route,
                                     const std::vector<alignment::SpeedCondition>& speeds,
                                     double gravity, const DesignLimitHold& hold,
-                                    const std::string& path);
+                                    double feasibility_tolerance, const std::string& path);
 
 /// The value name's unit part: "mm/m" -> "mm_per_m", "m/s^2" -> "mps2", "1" -> "".
 std::string unit_token(const std::string& unit);

@@ -89,9 +89,10 @@ PreparedOptimisation prepare_optimisation(const nlohmann::json& root, const std:
     for (auto& v : terms.values) p.problem.coefficient_values.push_back(std::move(v));
   }
   if (p.spec.design_limits) {
-    DesignLimitTerms terms =
-        design_limit_terms(*p.transitions, p.parsed.route, design_limit_speeds(p.parsed),
-                           p.parsed.gravity, *p.spec.design_limits, "optimisation.design_limits");
+    DesignLimitTerms terms = design_limit_terms(
+        *p.transitions, p.parsed.route, design_limit_speeds(p.parsed), p.parsed.gravity,
+        *p.spec.design_limits, p.spec.settings.penalty.feasibility_tolerance,
+        "optimisation.design_limits");
     for (auto& k : terms.constraints) p.problem.coefficient_constraints.push_back(std::move(k));
     for (auto& v : terms.values) p.problem.coefficient_values.push_back(std::move(v));
   }

@@ -69,8 +69,10 @@ TEST(OptimiseDesignLimits, AHeldLimitHoldsWhereTheUnconstrainedOptimumExceedsIt)
   EXPECT_NEAR(initial["least_possible"].get<double>(), 160.0 / 102.5, 1e-9);
   const auto& optimum = check_of(held["design_limits"]["optimum"], "ebo-cant-gradient");
   EXPECT_TRUE(optimum["held"].get<bool>());
-  EXPECT_LE(optimum["maximum"].get<double>(), 2.5 + 1e-4);  // the feasibility tolerance, mm/m
-  EXPECT_GT(optimum["maximum"].get<double>(), 2.4);         // it binds
+  // The constraint is tightened by the feasibility tolerance: the limit itself holds.
+  EXPECT_LE(optimum["maximum"].get<double>(), 2.5);
+  EXPECT_TRUE(optimum["passed"].get<bool>());
+  EXPECT_GT(optimum["maximum"].get<double>(), 2.4);  // it binds
   EXPECT_NEAR(optimum["margin"].get<double>(), 2.5 - optimum["maximum"].get<double>(), 1e-12);
   EXPECT_NEAR(held["optimum"]["values"]["ebo-cant-gradient_max_mm_per_m"].get<double>(),
               optimum["maximum"].get<double>(), 1e-9);

@@ -95,7 +95,8 @@ TEST(DesignLimitConstraint, TheHeldValueIsTheRampsLargestSlope) {
   for (const std::vector<double>& x : {p.problem.initial, std::vector<double>{-0.3, -2.0}}) {
     const double closed_form = largest_gradient_mm_per_m(p.transitions->full(x));
     EXPECT_NEAR(value->function(x), closed_form, 1e-3);
-    EXPECT_NEAR(held.function(x), (closed_form - 4.5) * 1e-3, 1e-6);
+    // Tightened by the feasibility tolerance (1e-4 of the unit).
+    EXPECT_NEAR(held.function(x), (closed_form - 4.5 + 1e-4) * 1e-3, 1e-6);
   }
   // Eq. 11's ramp: g'(u) = 140 u^3 (1 - u)^3, largest 140/64 at mid-length.
   EXPECT_NEAR(value->function(p.problem.initial), kH / kL * 140.0 / 64.0 * 1e3, 1e-6);
@@ -125,8 +126,9 @@ TEST(DesignLimitConstraint, TheOptimumMeetsTheLimitTheUnconstrainedOptimumExceed
   const double free_slope = largest_gradient_mm_per_m(t.full(unconstrained.best.coefficients));
   const double held_slope = largest_gradient_mm_per_m(t.full(constrained.best.coefficients));
   EXPECT_GT(free_slope, 5.0);
-  const double slack = s.penalty.feasibility_tolerance;  // in units of 1 mm/m
-  EXPECT_LE(held_slope, 4.5 + slack + 1e-3);
+  // The constraint is tightened by the feasibility tolerance: the optimum meets the limit
+  // itself (up to the route grid's 0.01 m against the closed form's finer one).
+  EXPECT_LE(held_slope, 4.5 + 1e-6);
   // The limit binds: the optimum lies on it, not inside.
   EXPECT_GT(held_slope, 4.5 - 0.05);
   EXPECT_NEAR(constrained.best.values.at("grad_max_mm_per_m"), held_slope, 1e-3);
