@@ -14,8 +14,9 @@ namespace tcopt::coordinator {
 /// "conditions[i].irregularities.measured.file"); a wheel or rail profile other than the
 /// built-in S1002 and 60E1 ("vehicle.wheel.profile", "track.rail.profile",
 /// "conditions[i].vehicle.wheel.profile"), which names a profile file; a design-limits file
-/// ("optimisation.design_limits.file", which cases::read_self_contained_case puts in place). `tcopt submit`, `sweep`
-/// and `optimise --detach` send the parameter and measured files' content in place.
+/// ("optimisation.design_limits.file", which cases::read_self_contained_case puts in place). `tcopt
+/// submit`, `sweep` and `optimise --detach` send the parameter and measured files' content in
+/// place.
 void require_self_contained(const nlohmann::json& case_content);
 
 }  // namespace tcopt::coordinator

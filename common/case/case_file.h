@@ -12,8 +12,8 @@ namespace tcopt::cases {
 /// for an inline track) by its samples. The case then means the same on every worker whatever its
 /// working directory, and its content hash changes when a parameter file does, so the store
 /// never answers a job with results of other parameters. A limits file the optimisation
-/// section names ("optimisation.design_limits.file") becomes its "limits" array. Throws InputError naming the field
-/// when a referenced file cannot be read or is not JSON.
+/// section names ("optimisation.design_limits.file") becomes its "limits" array. Throws InputError
+/// naming the field when a referenced file cannot be read or is not JSON.
 nlohmann::json read_self_contained_case(const std::string& path);
 
 /// The same for a case already read from `base_directory`.
