@@ -73,8 +73,9 @@ void require_attainable(const HeldCheck& h, const track::Route& initial, const s
       free ? "over the optimised transition route.sections[" + std::to_string(least.section) +
                  "] any shape keeping its end values reaches at least " +
                  short_number(least.value * to_unit) + " " + h.limit.unit +
-                 " (the change over the transition divided by its length: a longer transition "
-                 "or a lower speed is needed)"
+                 " (the change over the transition divided by its length: a longer transition" +
+                 (alignment::depends_on_speed(h.limit.quantity) ? " or a lower speed" : "") +
+                 " is needed)"
            : "route.sections[" + std::to_string(least.section) +
                  "], which the optimisation does not change, reaches " +
                  short_number(least.value * to_unit) + " " + h.limit.unit;
