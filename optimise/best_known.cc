@@ -34,6 +34,7 @@ BestKnownOptima read_best_known_optima(const std::string& path) {
       throw InputError(entry.field("found_by"), "must be an object with a string \"method\"");
     }
     b.method = found_by.at("method").get<std::string>();
+    b.record = optima[i];
     entry.finish();
     if (find_best_known(out, b.case_name, b.objective)) {
       throw InputError(

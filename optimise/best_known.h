@@ -17,6 +17,7 @@ struct BestKnownOptimum {
   double value = 0.0;
   std::vector<double> coefficients;  ///< every A'_i of the curve, highest order first
   std::string method;                ///< how it was found (found_by.method)
+  nlohmann::json record;             ///< the file's whole entry (found_by: grid sizes, polishes)
 };
 
 /// A file of best known optima, all of one model version.

@@ -101,6 +101,7 @@ std::string ConditionStudyRun::finish(const std::vector<std::string>& errors, Fi
   if (failures.size() != before) return "";
   const fs::path csv = directory_ / "cross-table.csv";
   write_cross_table_csv(table, csv.string());
+  table_ = table;
   const std::string figure = condition_study_section(plan_.section).figure;
   batch.add(
       {"report-cross-table",

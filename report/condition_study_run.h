@@ -31,6 +31,8 @@ class ConditionStudyRun {
   /// failure).
   std::string finish(const std::vector<std::string>& errors, FigureBatch& batch,
                      const std::filesystem::path& figures, std::vector<std::string>& failures);
+  /// The cross table finish() made (empty before, or after a failure).
+  const CrossTable& table() const { return table_; }
   /// Copies every optimisation's steps.csv and optimum.json, and the cross table, to
   /// `out`/results-data/.
   void publish(const std::filesystem::path& out) const;
@@ -43,6 +45,7 @@ class ConditionStudyRun {
   ConditionStudyPlan plan_;
   std::filesystem::path directory_;
   std::vector<Run> runs_;
+  CrossTable table_;
 };
 
 }  // namespace tcopt::coordinator::report

@@ -86,7 +86,7 @@ ReportPlan load_report_plan(const std::string& path) {
   if (!cases.is_array() || cases.empty()) {
     throw InputError(r.field("cases"), "must be a non-empty array of cases");
   }
-  std::set<std::string> names;
+  std::set<std::string> names, keys;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string field = r.field("cases") + "[" + std::to_string(i) + "]";
     JsonReader cr(cases[i], field);
@@ -94,10 +94,20 @@ ReportPlan load_report_plan(const std::string& path) {
     pc.file = resolve_relative(cr.string("case"), base);
     pc.name = pc.file.stem().string();
     pc.figure = cr.string_or("figure", "");
+    pc.key = cr.string_or("key", pc.name);
+    constexpr const char* kKeyCharacters = "abcdefghijklmnopqrstuvwxyz0123456789-_";
+    if (cr.has("key") &&
+        (pc.key.empty() || pc.key.find_first_not_of(kKeyCharacters) != std::string::npos)) {
+      throw InputError(field + ".key",
+                       "'" + pc.key + "' must be one or more of a-z, 0-9, '-' and '_'");
+    }
     if (cr.has("published")) pc.published = read_published(cr.object("published"));
     cr.finish();
     if (!names.insert(pc.name).second) {
       throw InputError(field + ".case", "'" + pc.name + "' is listed twice");
+    }
+    if (!keys.insert(pc.key).second) {
+      throw InputError(field + ".key", "'" + pc.key + "' is another case's key too");
     }
     pc.content = cases::read_self_contained_case(pc.file.string());
     const cases::Case c = cases::parse_case(pc.content, pc.name);

@@ -23,9 +23,12 @@ struct PublishedSet {
 struct PlannedCase {
   std::filesystem::path file;  ///< case file (absolute, or relative to the working directory)
   std::string name;            ///< short name: the file's stem
-  std::string figure;          ///< the seed figure it reproduces, e.g. "Fig. 3"
-  nlohmann::json content;      ///< the case with its vehicle and track files' content
-                               ///< (cases::read_self_contained_case)
+  /// What the report's text calls it in {{value:...}} keys (report/report_values.h), e.g.
+  /// "fig3"; the name when the plan gives none.
+  std::string key;
+  std::string figure;      ///< the seed figure it reproduces, e.g. "Fig. 3"
+  nlohmann::json content;  ///< the case with its vehicle and track files' content
+                           ///< (cases::read_self_contained_case)
   std::optional<PublishedSet> published;
 };
 

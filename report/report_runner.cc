@@ -29,6 +29,7 @@
 #include "report/report_plan.h"
 #include "report/report_simulation.h"
 #include "report/report_tables.h"
+#include "report/report_values.h"
 #include "report/shape_selection.h"
 
 namespace tcopt::coordinator::report {
@@ -391,7 +392,9 @@ ReportSummary run_report(const ReportOptions& o) {
   {
     std::map<std::string, std::string> empty;
     for (const auto& name : report_block_names()) empty[name] = "";
-    fill_template(template_text, empty, o.template_path);
+    fill_template(
+        template_text, empty, [](const std::string&) { return std::string(); }, o.template_path);
+    check_value_placeholders(template_text, plan, o.template_path);
   }
   const std::string binary = o.tcopt_binary.empty() ? current_executable() : o.tcopt_binary;
   // Taken before anything runs: the numbers are those of the tree as it is now.
@@ -489,15 +492,19 @@ ReportSummary run_report(const ReportOptions& o) {
     };
     const std::vector<std::string> study_errors(at(first), at(first + count));
     first += count;
-    data.condition_studies[plan.condition_studies[k].section] =
-        studies[k].finish(study_errors, batch, figures, failures);
+    const std::string& section = plan.condition_studies[k].section;
+    data.condition_studies[section] = studies[k].finish(study_errors, batch, figures, failures);
+    data.cross_tables[section] = studies[k].table();
   }
   batch.draw(failures);
   if (!failures.empty()) fail(std::to_string(failures.size()) + " part(s) of the report failed");
 
   const double wall_time_s = seconds_since(started);
   data.provenance = provenance(o, plan, generated, source, wall_time_s, references_s);
-  const std::string report = fill_template(template_text, report_blocks(data), o.template_path);
+  const ReportValues values(data);
+  const std::string report = fill_template(
+      template_text, report_blocks(data),
+      [&](const std::string& spec) { return values.text(spec, o.template_path); }, o.template_path);
   write_text(staging / "results.md", report);
   publish(o.out, staging, running, studies);
   fs::remove_all(staging);

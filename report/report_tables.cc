@@ -290,7 +290,9 @@ std::vector<std::string> report_block_names() {
 }
 
 std::string fill_template(const std::string& text, const std::map<std::string, std::string>& blocks,
+                          const std::function<std::string(const std::string&)>& value,
                           const std::string& template_path) {
+  constexpr std::string_view kValue = "value:";
   std::string out;
   std::size_t pos = 0;
   while (true) {
@@ -305,6 +307,12 @@ std::string fill_template(const std::string& text, const std::map<std::string, s
                                           " is never closed with }}");
     }
     const std::string name = text.substr(open + 2, close - open - 2);
+    if (name.rfind(kValue, 0) == 0) {
+      out.append(text, pos, open - pos);
+      out += value(name.substr(kValue.size()));
+      pos = close + 2;
+      continue;
+    }
     const auto it = blocks.find(name);
     if (it == blocks.end()) {
       std::string known;

@@ -1,10 +1,12 @@
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "report/case_outcome.h"
+#include "report/condition_study.h"
 #include "report/reference_runs.h"
 #include "report/report_plan.h"
 
@@ -23,6 +25,8 @@ struct ReportData {
   /// Each condition study's Markdown by section name (report/condition_study.h);
   /// a section the plan does not name is absent.
   std::map<std::string, std::string> condition_studies;
+  /// Each condition study's cross table by section name, for the values the text quotes.
+  std::map<std::string, CrossTable> cross_tables;
 };
 
 /// Number in `digits` significant digits ("–" for NaN).
@@ -38,10 +42,12 @@ std::map<std::string, std::string> report_blocks(const ReportData& data);
 /// The names report_blocks() fills, for checking a template before anything is run.
 std::vector<std::string> report_block_names();
 
-/// `template_text` with every {{name}} replaced by blocks[name]. Throws InputError naming
-/// `template_path` for a placeholder that has no block or is not closed.
+/// `template_text` with every {{name}} replaced by blocks[name] and every {{value:SPEC}} by
+/// value(SPEC) (report/report_values.h). Throws InputError naming `template_path` for a
+/// placeholder that has no block or is not closed.
 std::string fill_template(const std::string& template_text,
                           const std::map<std::string, std::string>& blocks,
+                          const std::function<std::string(const std::string&)>& value,
                           const std::string& template_path);
 
 }  // namespace tcopt::coordinator::report

@@ -44,7 +44,7 @@ TEST(ReportCommand, SmokeRunWritesConsistentTablesFiguresAndData) {
   const fs::path out = fresh_dir("report_smoke");
   const auto run = run_tcopt("report --out " + out.string() + " --plan " +
                              source_path("tests/data/report-smoke/plan.json") + " --template " +
-                             source_path("docs/results.template.md") + " --budget 5 --workers 2");
+                             source_path("tests/data/report-smoke/template.md") + " --budget 5 --workers 2");
   ASSERT_EQ(run.exit_code, 0) << run.output;
 
   const nlohmann::json optimum =
@@ -94,6 +94,19 @@ TEST(ReportCommand, SmokeRunWritesConsistentTablesFiguresAndData) {
   EXPECT_NE(md.find("| clothoid |"), std::string::npos);
   EXPECT_NE(md.find("| seed_eq11 |"), std::string::npos);
   EXPECT_NE(md.find("budget"), std::string::npos);
+  // The text's numbers are the run's: the improvement from optimum.json, the best classic
+  // family's QF7 from the classic table, the speed from the case.
+  {
+    char improvement[64];
+    std::snprintf(improvement, sizeof improvement, "Improvement %.3f %%", 100.0 * (f0 - f1) / f0);
+    EXPECT_NE(md.find(improvement), std::string::npos) << improvement << " not in the text";
+    EXPECT_NE(md.find("evaluations at v = 45 m/s"), std::string::npos);
+    const std::size_t at = md.find("the best classic family on QF7 is ");
+    ASSERT_NE(at, std::string::npos);
+    const std::string family = md.substr(at + 34, md.find(' ', at + 34) - at - 34);
+    EXPECT_TRUE(family == "clothoid" || family == "seed_eq11") << family;
+    EXPECT_NE(md.find("| " + family + " |"), std::string::npos);
+  }
   for (const char* f : {"search-smoke-qf2.png", "fig7-shapes.png", "fig8-displacements.png",
                         "fig9-accelerations.png"}) {
     EXPECT_TRUE(is_png(out / "figures" / f)) << f;
@@ -137,7 +150,7 @@ TEST(ReportCommand, RefusesToOverwriteWhenACaseFails) {
   const auto run =
       run_tcopt("report --out " + out.string() + " --plan " +
                 source_path("tests/data/report-smoke/plan-unusable.json") + " --template " +
-                source_path("docs/results.template.md") + " --budget 2 --workers 2");
+                source_path("tests/data/report-smoke/template.md") + " --budget 2 --workers 2");
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_NE(run.output.find("refused"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("smoke-unusable"), std::string::npos) << run.output;

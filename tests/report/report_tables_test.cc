@@ -160,14 +160,16 @@ TEST(ReportTables, ImprovementIsTheRelativeDecreaseOfTheObjective) {
 
 TEST(ReportTables, FillTemplateReplacesEveryPlaceholderAndRejectsUnknownOnes) {
   const std::map<std::string, std::string> blocks{{"a", "1"}, {"b", "two"}};
-  EXPECT_EQ(fill_template("x {{a}} y {{b}} {{a}}", blocks, "t.md"), "x 1 y two 1");
+  const auto value = [](const std::string& spec) { return "<" + spec + ">"; };
+  EXPECT_EQ(fill_template("x {{a}} y {{b}} {{a}} {{value:k|f1}}", blocks, value, "t.md"),
+            "x 1 y two 1 <k|f1>");
   try {
-    fill_template("x {{c}}", blocks, "t.md");
+    fill_template("x {{c}}", blocks, value, "t.md");
     FAIL() << "accepted an unknown placeholder";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("{{c}}"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(fill_template("x {{a", blocks, "t.md"), InputError);
+  EXPECT_THROW(fill_template("x {{a", blocks, value, "t.md"), InputError);
 }
 
 TEST(ReportTables, TheShippedTemplateUsesOnlyKnownPlaceholders) {
@@ -175,7 +177,9 @@ TEST(ReportTables, TheShippedTemplateUsesOnlyKnownPlaceholders) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::map<std::string, std::string> blocks;
   for (const auto& name : report_block_names()) blocks[name] = "<" + name + ">";
-  const std::string filled = fill_template(text, blocks, "docs/results.template.md");
+  const std::string filled = fill_template(
+      text, blocks, [](const std::string&) { return std::string("0"); },
+      "docs/results.template.md");
   EXPECT_EQ(filled.find("{{"), std::string::npos);
   for (const auto& name : report_block_names()) {
     EXPECT_NE(filled.find("<" + name + ">"), std::string::npos)
