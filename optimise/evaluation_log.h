@@ -12,7 +12,8 @@ namespace tcopt::coordinator {
 
 /// Where in the run a point was asked for.
 struct PointTag {
-  /// "penalty" (a local method's outer iteration), "population" (a generation) or "polish".
+  /// "penalty" (a local method's outer iteration), "global" (parallel_powell's quasi-random
+  /// points), "population" (a generation) or "polish".
   std::string phase;
   /// The outer penalty iteration (local methods) or the generation (population methods,
   /// 0 = initial population), 0-based.

@@ -17,6 +17,8 @@ std::string_view to_string(Termination termination) {
       return "penalty_limit";
     case Termination::kFailure:
       return "failure";
+    case Termination::kRestartLimit:
+      return "restart_limit";
   }
   return "unknown";
 }

@@ -15,9 +15,13 @@ enum class Termination {
   kGenerationLimit,  ///< a population method ran all its generations
   kPenaltyLimit,     ///< every outer penalty iteration ran and the point is still infeasible
   kFailure,          ///< the algorithm itself reported an error (see message)
+  /// parallel_powell's restarts ran out (max_restarts) while the last one still gained more
+  /// than restart_tolerance: the search was still descending, so it has not converged.
+  kRestartLimit,
 };
 
-/// "converged", "evaluation_limit", "generation_limit", "penalty_limit", "failure".
+/// "converged", "evaluation_limit", "generation_limit", "penalty_limit", "failure",
+/// "restart_limit".
 std::string_view to_string(Termination termination);
 
 /// A non-dominated point of the Pareto mode.

@@ -51,6 +51,9 @@ OptimiserSettings parse_optimiser_settings(JsonReader& r, const std::string& pat
   s.population_bound_margin = r.optional_number("population_bound_margin");
   s.max_restarts = static_cast<int>(bounded_integer(r, "max_restarts", s.max_restarts, 0, 100));
   s.restart_tolerance = r.number_or("restart_tolerance", s.restart_tolerance);
+  s.global_samples =
+      static_cast<int>(bounded_integer(r, "global_samples", s.global_samples, 0, 4096));
+  s.global_starts = static_cast<int>(bounded_integer(r, "global_starts", s.global_starts, 1, 100));
   if (r.has("penalty")) {
     JsonReader p = r.object("penalty");
     s.penalty.initial_weight = p.number_or("initial_weight", s.penalty.initial_weight);

@@ -24,7 +24,7 @@ namespace tcopt::coordinator {
 ///   {"algorithm": "parallel_powell", "max_evaluations": 100, "x_tolerance": 1e-4,
 ///    "f_tolerance": 1e-10, "initial_step": 0.1, "population_size": 16, "generations": 5,
 ///    "seed": 1, "starts": 4, "parallel_points": 0, "max_restarts": 3,
-///    "restart_tolerance": 1e-3,
+///    "restart_tolerance": 1e-3, "global_samples": 0, "global_starts": 1,
 ///    "penalty": {"initial_weight": 100, "growth_factor": 10, "max_outer_iterations": 6,
 ///                "feasibility_tolerance": 1e-4}}
 OptimiserSettings parse_optimiser_settings(JsonReader& optimiser,

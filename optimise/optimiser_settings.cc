@@ -140,6 +140,14 @@ void OptimiserSettings::validate(const std::string& prefix) const {
     throw InputError(p + ".restart_tolerance",
                      "must be in [0, 1), got " + std::to_string(restart_tolerance));
   }
+  if (global_samples < 0 || global_samples > 4096) {
+    throw InputError(p + ".global_samples",
+                     "must be in [0, 4096], got " + std::to_string(global_samples));
+  }
+  if (global_starts < 1 || global_starts > 100) {
+    throw InputError(p + ".global_starts",
+                     "must be in [1, 100], got " + std::to_string(global_starts));
+  }
   if (population_bound_margin) {
     require_in_range(p + ".population_bound_margin", *population_bound_margin, 0.0, 1000.0);
   }

@@ -125,6 +125,15 @@ struct OptimiserSettings {
   /// In [0, 1): the relative gain below which a restart ends the restarts. Above the
   /// objective's noise (1e-4 for QF7 on the seed route, docs/model.md Sec. 10).
   double restart_tolerance = 1e-3;
+  /// kParallelPowell's global phase (docs/optimiser.md, "Global phase"): after the first
+  /// local run (directions and restarts), this many quasi-random (Halton) points over the
+  /// box of the free coefficients, inside every coefficient constraint, are evaluated in
+  /// batches of parallel_points (bounded at the best so far plus bound_margin), and a local
+  /// run starts from each of the global_starts lowest that lie away from the optima found.
+  /// In [0, 4096]; 0: no global phase.
+  int global_samples = 0;
+  /// In [1, 100]: local runs of the global phase.
+  int global_starts = 1;
   /// kAsyncDe, opt-in (docs/optimiser.md, "async_de"): when set, in [0, 1000], a trial is
   /// bounded at min(its slot's member, f_best + this * |f_best|) (f_best the population's best
   /// when it is drawn) and loses above it: slow, wild curves drawn against a failed or poor

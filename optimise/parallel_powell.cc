@@ -10,6 +10,7 @@
 
 #include "common/util/csv_writer.h"
 #include "optimise/objective_bound.h"
+#include "optimise/quasi_random.h"
 
 namespace tcopt::coordinator {
 namespace {
@@ -43,6 +44,7 @@ class Search {
   }
 
   void set_tag(const PointTag& tag) { tag_ = tag; }
+  const PointTag& tag() const { return tag_; }
   int evaluations() const { return result_.evaluations; }
 
   /// The penalised value of each point, one batch; at most the budget's fresh points (points
@@ -100,7 +102,14 @@ class Search {
 
   /// The best entry of the current outer iteration.
   const LogEntry& best() const { return best_; }
-  void reset_best() { has_best_ = false; }
+  void reset_best() {
+    has_best_ = false;
+    has_local_best_ = false;
+  }
+  /// The best entry since the last start_local_run(): a local run from a global phase's
+  /// sample restarts from its own best, not from the best of another basin.
+  const LogEntry& local_best() const { return local_best_; }
+  void start_local_run() { has_local_best_ = false; }
 
   /// Line search from (x0, f0) along the normalised direction d (largest |d_i| = 1) with
   /// first step h; returns the best sample (t = 0: x0 itself).
@@ -248,6 +257,10 @@ class Search {
       best_ = e;
       has_best_ = true;
     }
+    if (!has_local_best_ || e.penalised < local_best_.penalised) {
+      local_best_ = e;
+      has_local_best_ = true;
+    }
   }
 
   const OptimisationProblem& problem_;
@@ -262,6 +275,8 @@ class Search {
   PointTag tag_;
   LogEntry best_;
   bool has_best_ = false;
+  LogEntry local_best_;
+  bool has_local_best_ = false;
 };
 
 double max_abs(const std::vector<double>& v) {
@@ -448,6 +463,163 @@ std::optional<DirectionSet> model_directions(Search& search, const OptimisationP
   return set;
 }
 
+/// What one local run (the conjugate directions and their restarts) did.
+struct LocalOutcome {
+  int restarts = 0;
+  double last_gain = 0.0;  ///< the last restart's gain of the penalised objective
+  /// How far the last restart moved the run's best point: the largest change of a
+  /// coefficient, as a fraction of its bound width.
+  double last_move = 0.0;
+};
+
+/// The conjugate directions from x (the axes, `first_step`), then the restarts: converged
+/// directions and steps say only that the line searches found no way down near the point,
+/// which noise, a narrow valley across the axes or the first basin's edge can make them say.
+/// A restart starts from the run's best point along the directions of a quadratic model there
+/// (model_directions, with steps of 10 x tolerances, above the objective's noise), or the axes
+/// again with the first step when no model can be fitted; a restart that gains less than
+/// restart_tolerance ends them. `outcome` is filled as the run goes (a spent budget ends it
+/// with BudgetSpent).
+void local_run(Search& search, const OptimisationProblem& problem,
+               const OptimiserSettings& settings, std::vector<double> x, double first_step,
+               LocalOutcome& outcome) {
+  search.start_local_run();
+  (void)minimise(search, problem, settings, x, axes(problem.dimension(), first_step));
+  while (outcome.restarts < settings.max_restarts) {
+    const LogEntry before = search.local_best();
+    x = before.coefficients;
+    ++outcome.restarts;
+    std::optional<DirectionSet> model = model_directions(
+        search, problem, settings, x, before.penalised, 10.0 * settings.x_tolerance, first_step);
+    (void)minimise(search, problem, settings, x,
+                   model ? std::move(*model) : axes(problem.dimension(), first_step));
+    outcome.last_gain = before.penalised - search.local_best().penalised;
+    outcome.last_move = 0.0;
+    for (std::size_t i = 0; i < problem.dimension(); ++i) {
+      outcome.last_move = std::max(outcome.last_move, std::abs(search.local_best().coefficients[i] -
+                                                               before.coefficients[i]) /
+                                                          (problem.upper[i] - problem.lower[i]));
+    }
+    if (!(outcome.last_gain > settings.restart_tolerance * std::abs(before.penalised))) break;
+  }
+}
+
+/// The global phase's points: the Halton sequence from `next_index` on, mapped onto the
+/// bounds' box, keeping the points that satisfy the bounds and the coefficient constraints
+/// (computed without a simulation: a polynomial's solved coefficients within theirs), `count`
+/// of them, or fewer when the next 1000 x count points of the sequence hold fewer.
+/// `next_index` moves past the points drawn, so a further phase takes new ones.
+std::vector<std::vector<double>> global_points(const OptimisationProblem& problem, int count,
+                                               double feasibility_tolerance,
+                                               std::size_t& next_index) {
+  std::vector<std::vector<double>> out;
+  const std::size_t n = problem.dimension();
+  const std::size_t last = next_index + 1000 * static_cast<std::size_t>(count);
+  for (; next_index < last && static_cast<int>(out.size()) < count; ++next_index) {
+    const std::vector<double> u = halton_point(next_index, n);
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i)
+      x[i] = problem.lower[i] + u[i] * (problem.upper[i] - problem.lower[i]);
+    if (measure_violation(problem, x, Evaluation{}).largest <= feasibility_tolerance)
+      out.push_back(std::move(x));
+  }
+  return out;
+}
+
+/// Global phases at most (each one after another that gained): a bound on the loop, far
+/// beyond what a budget of a few hundred evaluations reaches.
+constexpr int kMaxGlobalPhases = 100;
+
+/// What the global phases did, for the result's message, and where the next one goes on.
+struct GlobalOutcome {
+  int phases = 0;                         ///< global phases run
+  std::size_t next_index = 1;             ///< the Halton sequence's next point
+  std::vector<std::vector<double>> ends;  ///< where the local runs ended
+  int samples = 0;                        ///< points evaluated
+  int usable = 0;                         ///< of them, not failed and below the phase's bound
+  int local_runs = 0;                     ///< local runs started from samples
+  double gain = 0.0;                      ///< lowering of the penalised objective by every phase
+  double last_gain = 0.0;                 ///< by the last phase
+};
+
+/// One global phase (docs/optimiser.md, "Global phase"): a local run ends in the basin its
+/// start lies in. `global_samples` quasi-random points (rounded up to full batches) spread
+/// over the feasible box, in batches of parallel_points, bounded at the best so far plus
+/// bound_margin (a curve far above it, or one that derails, stops early: cheap), show where
+/// else the objective is low; a local run (with its restarts) starts from each of the
+/// `global_starts` lowest that lie farther than the first step from every point a local run
+/// ended at, lowest first.
+void global_phase(Search& search, const OptimisationProblem& problem,
+                  const OptimiserSettings& settings, double first_step, LocalOutcome& local,
+                  GlobalOutcome& global) {
+  // Rounded up to full batches: every worker busy.
+  const int p = std::max(settings.parallel_points, 1);
+  const std::vector<std::vector<double>> points =
+      global_points(problem, (settings.global_samples + p - 1) / p * p,
+                    settings.penalty.feasibility_tolerance, global.next_index);
+  ++global.phases;
+  const double before = search.best().penalised;
+  std::vector<std::vector<double>>& ends = global.ends;
+  if (ends.empty()) ends.push_back(search.best().coefficients);
+  const double bound = before + settings.bound_margin * std::abs(before);
+  std::vector<std::pair<double, std::vector<double>>> usable;
+  // Its points are logged as phase "global" (steps.csv), the local runs from them as the rest.
+  const PointTag local_tag = search.tag();
+  PointTag sample_tag = local_tag;
+  sample_tag.phase = "global";
+  search.set_tag(sample_tag);
+  const std::size_t b = static_cast<std::size_t>(p);
+  for (std::size_t first = 0; first < points.size(); first += b) {
+    const std::vector<std::vector<double>> batch(
+        points.begin() + static_cast<std::ptrdiff_t>(first),
+        points.begin() + static_cast<std::ptrdiff_t>(std::min(first + b, points.size())));
+    std::vector<bool> censored;
+    std::vector<bool> failed;
+    const std::vector<double> f = search.values(
+        batch, settings.bounded_evaluations ? std::optional<double>(bound) : std::nullopt,
+        &censored, &failed);
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      ++global.samples;
+      const bool above = settings.bounded_evaluations ? censored[k] : false;
+      if (!failed[k] && !above) usable.emplace_back(f[k], batch[k]);
+    }
+  }
+  search.set_tag(local_tag);
+  global.usable += static_cast<int>(usable.size());
+  std::stable_sort(usable.begin(), usable.end(),
+                   [](const auto& a, const auto& c) { return a.first < c.first; });
+  const auto far_from_ends = [&](const std::vector<double>& x) {
+    for (const std::vector<double>& e : ends) {
+      double distance = 0.0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        distance =
+            std::max(distance, std::abs(x[i] - e[i]) / (problem.upper[i] - problem.lower[i]));
+      if (distance <= first_step) return false;
+    }
+    return true;
+  };
+  int runs = 0;
+  global.last_gain = 0.0;
+  for (const auto& [f, x] : usable) {
+    if (runs >= settings.global_starts) break;
+    if (!far_from_ends(x)) continue;
+    ++runs;
+    ++global.local_runs;
+    LocalOutcome outcome;
+    try {
+      local_run(search, problem, settings, x, first_step, outcome);
+    } catch (const BudgetSpent&) {
+      global.last_gain = before - search.best().penalised;
+      global.gain += global.last_gain;
+      throw;
+    }
+    ends.push_back(search.local_best().coefficients);
+    if (search.local_best().penalised <= search.best().penalised) local = outcome;
+  }
+  global.last_gain = before - search.best().penalised;
+  global.gain += global.last_gain;
+}
+
 }  // namespace
 
 LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
@@ -458,6 +630,8 @@ LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
   Search search(problem, settings, scored, budget, result);
   std::vector<double> x = start_point;
   const double tolerance = settings.penalty.feasibility_tolerance;
+  GlobalOutcome global;
+  bool global_ran = false;
   for (int k = 0; k < settings.penalty.max_outer_iterations; ++k) {
     result.outer_iterations = k + 1;
     const double weight = settings.penalty.weight(k);
@@ -468,27 +642,19 @@ LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
         std::max(settings.initial_step / std::pow(settings.penalty.growth_factor, k),
                  10.0 * settings.x_tolerance);
     bool spent = false;
-    int restarts = 0;
-    double last_gain = 0.0;
+    LocalOutcome local;
     try {
-      (void)minimise(search, problem, settings, x, axes(problem.dimension(), first_step));
-      // Restarts: converged directions and steps say only that the line searches found no
-      // way down near the point, which noise, a narrow valley across the axes or the first
-      // basin's edge can make them say. A restart starts from the best point along the
-      // directions of a quadratic model there (model_directions, with steps of 10 x
-      // tolerances, above the objective's noise), or the axes again with the first step when
-      // no model can be fitted; a restart that gains less than restart_tolerance ends them.
-      while (restarts < settings.max_restarts) {
-        const LogEntry before = search.best();
-        x = before.coefficients;
-        ++restarts;
-        std::optional<DirectionSet> model =
-            model_directions(search, problem, settings, x, before.penalised,
-                             10.0 * settings.x_tolerance, first_step);
-        (void)minimise(search, problem, settings, x,
-                       model ? std::move(*model) : axes(problem.dimension(), first_step));
-        last_gain = before.penalised - search.best().penalised;
-        if (!(last_gain > settings.restart_tolerance * std::abs(before.penalised))) break;
+      local_run(search, problem, settings, x, first_step, local);
+      // The global phase once, in the first outer iteration: later ones start from its best.
+      // Further phases, each with the sequence's next points, while the last one gained more
+      // than restart_tolerance: it found a lower basin, so there may be more.
+      if (k == 0 && settings.global_samples > 0) {
+        global_ran = true;
+        do {
+          const double before = search.best().penalised;
+          global_phase(search, problem, settings, first_step, local, global);
+          if (!(global.last_gain > settings.restart_tolerance * std::abs(before))) break;
+        } while (global.phases < kMaxGlobalPhases);
       }
     } catch (const BudgetSpent&) {
       spent = true;
@@ -502,18 +668,34 @@ LocalRunResult run_parallel_powell(const OptimisationProblem& problem,
     x = best.coefficients;
     const bool feasible = !best.failed && best.max_violation <= tolerance;
     if (outer_iteration_ends(result, k, spent, feasible, weight)) {
+      const int restarts = local.restarts;
+      const double last_gain = local.last_gain;
       if (restarts > 0) {
         const double gain_percent =
             100.0 * last_gain / std::max(std::abs(best.penalised + last_gain), 1e-300);
         result.message += "; " + std::to_string(restarts) + " restart(s) of the directions";
         if (!spent) {
           result.message += ", the last gaining " + format_number(gain_percent) + " %";
-          if (last_gain > settings.restart_tolerance * std::abs(best.penalised + last_gain)) {
+          // Still descending when the restarts ran out (a gain above the tolerance and a move
+          // above the x tolerance, as a sweep's convergence): not converged (issue 28).
+          if (last_gain > settings.restart_tolerance * std::abs(best.penalised + last_gain) &&
+              local.last_move > settings.x_tolerance) {
+            result.termination = Termination::kRestartLimit;
             result.message += " (restart limit " + std::to_string(settings.max_restarts) +
                               " reached while restarts still gained more than " +
                               format_number(100.0 * settings.restart_tolerance) + " %)";
           }
         }
+      }
+      if (global_ran) {
+        result.message += "; " + std::to_string(global.phases) +
+                          " global phase(s): " + std::to_string(global.samples) +
+                          " quasi-random point(s), " + std::to_string(global.usable) +
+                          " below the bound, local run(s) from " +
+                          std::to_string(global.local_runs) + ", gaining " +
+                          format_number(100.0 * global.gain /
+                                        std::max(std::abs(best.penalised + global.gain), 1e-300)) +
+                          " %";
       }
       return result;
     }

@@ -141,6 +141,22 @@ TEST(ParallelPowell, ARestartAlongAModelsDirectionsLeavesAStalledValley) {
   for (std::size_t size : b.batch_sizes) EXPECT_LE(size, 2u);
 }
 
+TEST(ParallelPowell, RestartsThatRunOutWhileStillGainingAreNotConvergence) {
+  // In the steep valley the first restart gains almost all of f = 1: with one restart allowed
+  // the search was still descending when it stopped, so it reports restart_limit.
+  const OptimisationProblem problem = box_problem({-2.0, -2.0}, {2.0, 2.0}, {0.0, 0.0});
+  OptimiserSettings s = parallel_powell(2, 400);
+  s.max_restarts = 1;
+  s.global_samples = 0;
+  AnalyticBatchEvaluator evaluator(steep_valley);
+  EvaluationLog log;
+  const OptimisationResult r = optimise(problem, s, evaluator, log);
+  EXPECT_EQ(r.termination, Termination::kRestartLimit) << r.message;
+  EXPECT_EQ(to_string(r.termination), "restart_limit");
+  EXPECT_NE(r.message.find("restart limit 1 reached"), std::string::npos) << r.message;
+  EXPECT_LT(r.evaluations, 400);
+}
+
 TEST(ParallelPowell, RestartsEndWhenOneGainsLessThanTheTolerance) {
   // A plain bowl: the first convergence is the minimum, so the first restart gains nothing
   // and is the last.
@@ -182,6 +198,94 @@ TEST(ParallelPowell, RestartSettingsOutOfRangeAreRefusedWithTheirField) {
   const nlohmann::json bad = {{"max_restarts", 1000}};
   JsonReader bad_reader(bad, "optimiser");
   EXPECT_THROW(parse_optimiser_settings(bad_reader), InputError);
+}
+
+// Two basins: a wide bowl with its minimum 0 at (-1, -1) and a narrow dip of depth 0.6 at
+// (1, 1), the start. At the start the dip's walls are steeper than the bowl's slope, so a
+// local search ends in the dip at f = 1 - 0.6 = 0.4, as the seed's Fig. 3 case stays in the
+// basin of its initial curve (docs/optimiser.md, "Global phase").
+std::map<std::string, double> dip_and_bowl(const std::vector<double>& x) {
+  const double bowl = ((x[0] + 1.0) * (x[0] + 1.0) + (x[1] + 1.0) * (x[1] + 1.0)) / 8.0;
+  const double dip2 = (x[0] - 1.0) * (x[0] - 1.0) + (x[1] - 1.0) * (x[1] - 1.0);
+  return {{"f", bowl - 0.6 * std::exp(-dip2 / 0.05)}};
+}
+
+TEST(ParallelPowell, TheGlobalPhaseLeavesTheFirstBasin) {
+  const OptimisationProblem problem = box_problem({-2.0, -2.0}, {2.0, 2.0}, {1.0, 1.0});
+  OptimiserSettings local_only = parallel_powell(2, 600);
+  local_only.global_samples = 0;
+  AnalyticBatchEvaluator a(dip_and_bowl);
+  EvaluationLog log_a;
+  const OptimisationResult stuck = optimise(problem, local_only, a, log_a);
+  report("parallel_powell B=2 dip and bowl, no global phase", stuck, {-1.0, -1.0});
+  EXPECT_EQ(stuck.termination, Termination::kConverged);
+  EXPECT_GT(stuck.best.penalised, 0.3);  // in the dip
+  EXPECT_LT(distance(stuck.best.coefficients, {1.0, 1.0}), 0.1);
+
+  OptimiserSettings global = parallel_powell(2, 600);
+  global.global_samples = 16;
+  AnalyticBatchEvaluator b(dip_and_bowl);
+  EvaluationLog log_b;
+  const OptimisationResult found = optimise(problem, global, b, log_b);
+  report("parallel_powell B=2 dip and bowl, global phases of 16", found, {-1.0, -1.0});
+  EXPECT_EQ(found.termination, Termination::kConverged);
+  EXPECT_LT(found.best.penalised, 1e-6);
+  EXPECT_LT(distance(found.best.coefficients, {-1.0, -1.0}), 1e-2);
+  EXPECT_NE(found.message.find("global phase(s): "), std::string::npos) << found.message;
+  // The first local run is the same as without the phase, point for point; the phase's
+  // points go out in batches of the workers' size.
+  ASSERT_GT(b.points.size(), a.points.size());
+  EXPECT_TRUE(std::equal(a.points.begin(), a.points.end(), b.points.begin()));
+  for (std::size_t size : b.batch_sizes) EXPECT_LE(size, 2u);
+}
+
+TEST(ParallelPowell, TheGlobalPhaseKeepsToTheCoefficientConstraints) {
+  // Only x0 + x1 <= -1 is allowed: every quasi-random point evaluated lies inside it.
+  OptimisationProblem problem = box_problem({-2.0, -2.0}, {2.0, 2.0}, {-1.0, -1.0});
+  problem.coefficient_constraints.push_back(
+      {"sum", [](const std::vector<double>& x) { return x[0] + x[1] + 1.0; }, 1.0});
+  OptimiserSettings s = parallel_powell(2, 400);
+  s.global_samples = 8;
+  AnalyticBatchEvaluator evaluator(shifted_quadratic);
+  EvaluationLog log;
+  const OptimisationResult r = optimise(problem, s, evaluator, log);
+  bool any_global = false;
+  for (const LogEntry& e : log.entries()) {
+    if (e.tag.phase != "global") continue;
+    any_global = true;
+    EXPECT_LE(e.coefficients[0] + e.coefficients[1], -1.0 + 1e-12);
+  }
+  EXPECT_TRUE(any_global);
+  EXPECT_TRUE(r.feasible);
+}
+
+TEST(ParallelPowell, GlobalPhaseSettingsOutOfRangeAreRefusedWithTheirField) {
+  OptimiserSettings s;
+  s.global_samples = 4097;
+  try {
+    s.validate();
+    FAIL() << "global_samples 4097 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("optimiser.global_samples"), std::string::npos);
+  }
+  s.global_samples = -1;
+  EXPECT_THROW(s.validate(), InputError);
+  s.global_samples = 16;
+  s.global_starts = 0;
+  try {
+    s.validate();
+    FAIL() << "global_starts 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("optimiser.global_starts"), std::string::npos);
+  }
+  const nlohmann::json bad = {{"global_samples", 5000}};
+  JsonReader bad_reader(bad, "optimiser");
+  EXPECT_THROW(parse_optimiser_settings(bad_reader), InputError);
+  const nlohmann::json good = {{"global_samples", 0}, {"global_starts", 2}};
+  JsonReader good_reader(good, "optimiser");
+  const OptimiserSettings parsed = parse_optimiser_settings(good_reader);
+  EXPECT_EQ(parsed.global_samples, 0);
+  EXPECT_EQ(parsed.global_starts, 2);
 }
 
 OptimiserSettings async_de(int points, int population, int max_evaluations) {
