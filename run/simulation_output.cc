@@ -1,5 +1,6 @@
 #include "run/simulation_output.h"
 
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <ostream>
@@ -111,6 +112,14 @@ SimulationOutput write_simulation(const cases::Case& c, std::span<const double> 
   }
   summary["tcopt"] = build_info_json();
   summary["qf"] = qf;
+  // QF7-QF9 with absolute lateral accelerations (docs/model.md, "QF7-QF9: relative or absolute
+  // accelerations"); null when the run did not reach its end.
+  nlohmann::json qf_absolute;
+  for (int i = 0; i < 3; ++i) {
+    const double v = e.run.qf_absolute[static_cast<std::size_t>(i)];
+    qf_absolute[sim::quality_function_name(6 + i)] = std::isfinite(v) ? nlohmann::json(v) : nullptr;
+  }
+  summary["qf_absolute"] = qf_absolute;
   summary["criteria"] = e.criteria;
   summary["solver"] = {{"steps", e.run.statistics.steps},
                        {"rhs_evaluations", e.run.statistics.rhs_evaluations},

@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <vector>
 
 #include "common/contact/profile_file.h"
 #include "common/contact/rail_60e1_profile.h"
 #include "common/contact/s1002_profile.h"
+#include "common/sim/absolute_lateral_accelerations.h"
 #include "common/sim/equilibrium_cache.h"
 #include "common/util/input_error.h"
 #include "common/vehicle/state_layout.h"
@@ -196,6 +198,7 @@ RunResult run_simulation(const RunInputs& in,
     result.status = status;
     result.message = std::move(message);
     if (status != RunStatus::kOk && status != RunStatus::kBounded) result.qf.fill(set.qf_penalty);
+    if (status != RunStatus::kOk) result.qf_absolute.fill(std::numeric_limits<double>::quiet_NaN());
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
@@ -231,7 +234,17 @@ RunResult run_simulation(const RunInputs& in,
   QualityFunctionIntegrals qf(layout, layout.size(), (window_begin - start) / in.speed_mps,
                               (window_end - start) / in.speed_mps,
                               in.speed_mps / (window_end - window_begin), kQuadratureScale);
-  const StepObserver on_step = [&qf](const StepPolynomial& step) { qf.add_step(step); };
+  AbsoluteLateralAccelerations qf_absolute(
+      layout, (window_begin - start) / in.speed_mps, (window_end - start) / in.speed_mps,
+      in.speed_mps / (window_end - window_begin), [&](std::size_t body, double t_s) {
+        const track::FrameGeometry g =
+            in.route.at(start + in.speed_mps * t_s + in.vehicle.bodies[body].x_m);
+        return in.speed_mps * in.speed_mps * g.curvature_1pm * std::cos(g.cant_angle_rad);
+      });
+  const StepObserver on_step = [&qf, &qf_absolute](const StepPolynomial& step) {
+    qf.add_step(step);
+    qf_absolute.add_step(step);
+  };
   DerailmentWatch watch(layout, set.derailment, set.sample_step_m);
   std::vector<double> ydot(layout.size(), 0.0);
   vehicle::ModelOutputs outputs;
@@ -314,6 +327,7 @@ RunResult run_simulation(const RunInputs& in,
   }
   result.statistics = integrator.statistics();
   result.qf = qf.values();
+  result.qf_absolute = qf_absolute.values();
   return finish(RunStatus::kOk, "");
 }
 

@@ -63,6 +63,10 @@ struct RunResult {
   /// (QualityFunctionIntegrals); every one is settings.qf_penalty when the run did not reach
   /// its end, except a bounded run's: the lower bounds where it stopped.
   std::array<double, kQualityFunctionCount> qf{};
+  /// QF7, QF8, QF9 with the bodies' absolute lateral accelerations instead of those relative
+  /// to their track frames (AbsoluteLateralAccelerations), m/s²; reported, never an objective.
+  /// NaN when the run did not reach its end.
+  std::array<double, 3> qf_absolute{};
   IntegratorStatistics statistics;
   double wall_time_s = 0.0;                   ///< whole run, set-up included
   double reached_m = 0.0;                     ///< car-body arc length reached
