@@ -6,8 +6,8 @@
 
 #include <cerrno>
 #include <cstring>
-#include <ctime>
 
+#include "common/util/utc_time.h"
 #include "coordinator/sqlite_statement.h"
 #include "proto/printable.h"
 
@@ -29,15 +29,6 @@ std::string holder_of(int fd) {
   std::string text(buffer, static_cast<std::size_t>(n));
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
   return proto::printable(text, 256);
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%d %H:%M:%S UTC", &utc);
-  return buffer;
 }
 
 }  // namespace
@@ -65,8 +56,8 @@ StoreLock::StoreLock(const std::filesystem::path& directory) {
     }
     throw StoreError("campaign store: cannot lock " + path + ": " + std::strerror(error));
   }
-  const std::string holder =
-      "pid " + std::to_string(getpid()) + " on host " + host_name() + " since " + utc_now() + "\n";
+  const std::string holder = "pid " + std::to_string(getpid()) + " on host " + host_name() +
+                             " since " + utc_now_text() + "\n";
   // Best effort: the lock itself is what keeps a second coordinator out; the text only names
   // the holder in the refusal.
   if (::ftruncate(fd_, 0) == 0) {

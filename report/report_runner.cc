@@ -21,6 +21,7 @@
 #include "common/util/csv_writer.h"
 #include "common/util/input_error.h"
 #include "common/util/json_reader.h"
+#include "common/util/utc_time.h"
 #include "evaluation/job_evaluator.h"
 #include "proto/case_hash.h"
 #include "report/condition_study_run.h"
@@ -82,15 +83,6 @@ std::string source_revision(const fs::path& directory) {
   const std::string dirty =
       command_output("git -C " + dir + " status --porcelain --untracked-files=no");
   return commit + (dirty.empty() ? "" : " with uncommitted changes") + " (\"" + subject + "\")";
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[64];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buffer;
 }
 
 /// The case as the report runs it (self-contained, so its copy may live anywhere), with the
@@ -398,7 +390,7 @@ ReportSummary run_report(const ReportOptions& o) {
   }
   const std::string binary = o.tcopt_binary.empty() ? current_executable() : o.tcopt_binary;
   // Taken before anything runs: the numbers are those of the tree as it is now.
-  const std::string generated = utc_now();
+  const std::string generated = utc_now_text();
   const std::string source = source_revision(fs::path(o.plan_path).parent_path());
 
   // Everything is made here first; the report directory is touched only at the end.

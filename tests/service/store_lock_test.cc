@@ -50,19 +50,24 @@ TEST(StoreLock, ALockFileThatCannotBeOpenedIsAClearError) {
   EXPECT_THAT(why, HasSubstr("directory"));
 }
 
-TEST(StoreLock, ASecondCoordinatorExitsNamingTheFirstAndASigkilledOneRestarts) {
-  test_support::ServiceUnderTest first("store_lock_coordinators");
-  first.start_coordinator();
-  ASSERT_TRUE(test_support::wait_until(
+/// Whether `service`'s coordinator answers a status request within 20 s.
+bool answers(test_support::ServiceUnderTest& service) {
+  return test_support::wait_until(
       [&] {
         try {
-          first.client(0.5)->status(0);
+          service.client(0.5)->status(0);
           return true;
         } catch (const std::exception&) {
           return false;
         }
       },
-      20.0));
+      20.0);
+}
+
+TEST(StoreLock, ASecondCoordinatorExitsNamingTheFirstAndASigkilledOneRestarts) {
+  test_support::ServiceUnderTest first("store_lock_coordinators");
+  first.start_coordinator();
+  ASSERT_TRUE(answers(first));
   // Another coordinator on other sockets and the same store.
   const auto dir = first.dir();
   ChildProcess second(
@@ -80,17 +85,7 @@ TEST(StoreLock, ASecondCoordinatorExitsNamingTheFirstAndASigkilledOneRestarts) {
   first.coordinator().kill_now();
   first.coordinator().wait_for_exit(30.0);
   first.start_coordinator();
-  EXPECT_TRUE(test_support::wait_until(
-      [&] {
-        try {
-          first.client(0.5)->status(0);
-          return true;
-        } catch (const std::exception&) {
-          return false;
-        }
-      },
-      20.0))
-      << test_support::read_text(first.coordinator_log());
+  EXPECT_TRUE(answers(first)) << test_support::read_text(first.coordinator_log());
 }
 
 }  // namespace
