@@ -17,11 +17,16 @@ PublishedSet read_published(JsonReader r) {
   PublishedSet p;
   for (long long t : r.integer_array("terms")) p.terms.push_back(static_cast<int>(t));
   p.coefficients = r.number_array("coefficients");
+  p.printed = r.has("printed") ? r.number_array("printed") : p.coefficients;
   p.tangent_at_end = r.boolean_or("tangent_at_end", false);
   r.finish();
   if (p.terms.size() < 2) throw InputError(r.field("terms"), "needs at least two terms");
   if (p.coefficients.size() != p.terms.size()) {
     throw InputError(r.field("coefficients"),
+                     "needs one coefficient per term (" + std::to_string(p.terms.size()) + ")");
+  }
+  if (p.printed.size() != p.terms.size()) {
+    throw InputError(r.field("printed"),
                      "needs one coefficient per term (" + std::to_string(p.terms.size()) + ")");
   }
   return p;

@@ -11,11 +11,12 @@
 
 namespace tcopt::coordinator::report {
 
-/// A coefficient set published by the seed paper (Sec. 5), with our reading of its terms
-/// (docs/track-geometry.md): the raw A_i as printed, highest order first.
+/// A coefficient set published by the seed paper (Sec. 5), with our reading of it
+/// (docs/track-geometry.md, "Readings of the printed sets"): the raw A_i, highest order first.
 struct PublishedSet {
   std::vector<int> terms;            ///< exponents, strictly descending
-  std::vector<double> coefficients;  ///< as printed, one per term
+  std::vector<double> coefficients;  ///< as read (signs restored), one per term
+  std::vector<double> printed;       ///< as printed in the seed ("printed"; default: coefficients)
   bool tangent_at_end = false;       ///< apply Eq. 8 (recomputes terms[1])
 };
 

@@ -131,7 +131,7 @@ std::string coefficients_table(const ReportData& d) {
     const CaseOutcome& o = d.outcomes[i];
     std::string printed = "–", normalised = "–";
     if (pc.published) {
-      printed = join_numbers(pc.published->coefficients);
+      printed = join_numbers(pc.published->printed);
       if (const ReferenceRun* r =
               find_reference(d, "published", "seed " + figure_of(pc) + " set")) {
         normalised = join_numbers(r->normalised_coefficients);

@@ -1,12 +1,15 @@
 # One GoogleTest executable per test folder; every *_test.cc in it is part of that executable.
+# SLOW <gtest filter>: those tests (more than about 30 s each) get the label "slow" instead
+# (`ctest -LE slow` leaves them out) and a longer timeout.
 function(tcopt_test_folder folder)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "SLOW" "")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   if(NOT sources)
     return()
   endif()
   set(target test_${folder})
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${target} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gmock GTest::gtest_main)
   # Tests build messages and inputs as partial aggregates on purpose (the fields left out keep
   # their defaults, which is what those tests exercise); GoogleTest's EXPECT and ASSERT
   # macros expand to an if-else, so an unbraced `if (...) EXPECT_...` is safe.
@@ -14,14 +17,22 @@ function(tcopt_test_folder folder)
   target_compile_definitions(${target} PRIVATE
     TCOPT_SOURCE_DIR="${TCOPT_SOURCE_DIR}" TCOPT_BINARY="$<TARGET_FILE:tcopt>")
   add_dependencies(${target} tcopt)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  if(arg_SLOW)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SLOW}"
+      PROPERTIES LABELS ${folder})
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SLOW}"
+      PROPERTIES LABELS slow TIMEOUT 900)
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  endif()
 endfunction()
 
 tcopt_test_folder(util tcopt_common)
 tcopt_test_folder(track tcopt_common)
 tcopt_test_folder(alignment tcopt_alignment tcopt_common)
 tcopt_test_folder(contact tcopt_common)
-tcopt_test_folder(vehicle tcopt_common)
+# The bogie car's full critical-speed bisection: about ten runs of 150 m (64 s on an idle core).
+tcopt_test_folder(vehicle tcopt_common SLOW "BogieCar.CriticalSpeedBisection*")
 tcopt_test_folder(sim tcopt_common)
 tcopt_test_folder(proto tcopt_proto tcopt_common)
 tcopt_test_folder(service tcopt_coordinator tcopt_client tcopt_worker tcopt_proto tcopt_common)
@@ -107,6 +118,12 @@ set_tests_properties(alignment_ifc_web_ifc PROPERTIES
 
 # The independent linear lateral reference of the vehicle tests (not a *_test.cc, so added here).
 target_sources(test_vehicle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/linear_bogie_reference.cc)
+
+# The readings of the seed's printed coefficient sets (scripts/printed-readings.py): the
+# criteria against the seed's Eqs. 9-11 and the plan's choice (docs/track-geometry.md).
+add_test(NAME printed_readings
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/track/printed_readings_test.py)
+set_tests_properties(printed_readings PROPERTIES LABELS track TIMEOUT 120)
 
 # The layering (README, "Layout"): every #include runs one way, from cli/ down to common/.
 add_test(NAME architecture_includes

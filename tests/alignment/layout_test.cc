@@ -102,7 +102,8 @@ TEST(AlignmentLayout, PolynomialOfOrderNineIsOneSepticLawOrderTwelveIsFitted) {
 }
 
 TEST(AlignmentLayout, TrimmedPolynomialHasConstantPiecesWhereItIsClamped) {
-  // The seed's Fig. 4 set: k = 0 for l/L < 0.0157 (docs/track-geometry.md).
+  // The seed's Fig. 4 set as printed with Eq. 8 recomputing A6 (the project's former reading,
+  // docs/track-geometry.md): k = 0 for l/L < 0.0157.
   const track::RouteSpec spec =
       simple_route(polynomial(7, {7, 6, 5, 4}, {1.3015, 2.4063, -0.26081, 0.0081477}, true, 6));
   const Layout layout = make_layout(spec);

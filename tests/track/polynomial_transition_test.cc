@@ -105,7 +105,8 @@ TEST(PolynomialTransition, Equation8ForTheSecondCoefficient) {
 }
 
 // Seed Sec. 5 sets (highest order first). Interpretation (docs/track-geometry.md): Fig. 3 is
-// 7th order, terms 7, 6, 5, no tangency; Fig. 4 is 7th order, terms 7..4, tangency at L; Figs.
+// 7th order, terms 7, 6, 5, no tangency; Fig. 4 is 7th order, terms 7..4 with a lost minus
+// sign on A7, tangency at L; Figs.
 // 5 and 6 are 9th order, terms 9..6, tangency at L (Fig. 6's caption says 7th order, but its
 // set is a small change of Eq. 11 and satisfies Eq. 8 only as terms 9..6).
 TEST(PolynomialTransition, SeedSection5SetsLoadAndNormalise) {
@@ -115,7 +116,7 @@ TEST(PolynomialTransition, SeedSection5SetsLoadAndNormalise) {
   };
   const std::vector<Case> cases = {
       {"fig3", spec(7, {7, 6, 5}, {0.19999, -0.49975, 0.37363})},
-      {"fig4", spec(7, {7, 6, 5, 4}, {1.3015, 2.4063, -0.26081, 0.0081477}, true)},
+      {"fig4", spec(7, {7, 6, 5, 4}, {-1.3015, 2.4063, -0.26081, 0.0081477}, true)},
       {"fig5", spec(9, {9, 8, 7, 6}, {-0.26498, 1.3646, -2.736, 2.0801}, true)},
       {"fig6", spec(9, {9, 8, 7, 6}, {-0.28031, 1.25, -1.9939, 1.1667}, true)},
   };
@@ -127,8 +128,11 @@ TEST(PolynomialTransition, SeedSection5SetsLoadAndNormalise) {
       EXPECT_NEAR(p.sample(1.0).curvature.d1, 0.0, 1e-11) << c.figure;
     }
   }
-  // Figs. 5 and 6 already satisfy Eq. (8) as printed (to their 5 digits), so the recomputed
-  // coefficient stays close to the printed one: evidence for the 9..6 reading.
+  // Figs. 5 and 6 already satisfy Eq. (8) as printed (to their 5 digits), Fig. 4 once A7 is
+  // negative, so the recomputed coefficient stays close to the printed one: evidence for the
+  // readings.
+  EXPECT_NEAR(make(cases[1].s).unnormalised_coefficients()[1], 2.4063, 2e-4);
+  EXPECT_TRUE(make(cases[1].s).trimmed().empty());
   EXPECT_NEAR(make(cases[2].s).unnormalised_coefficients()[1], 1.3646, 1e-4);
   EXPECT_NEAR(make(cases[3].s).unnormalised_coefficients()[1], 1.25, 1e-4);
   // Fig. 3 without tangency keeps its slope at L.

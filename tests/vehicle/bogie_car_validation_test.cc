@@ -80,7 +80,7 @@ TEST(BogieCar, BodyAccelerometerInTheSeedCircleMatchesTheLinearReference) {
 }
 
 TEST(BogieCar, NonlinearCriticalSpeedLiesBelowTheLinearOne) {
-  // The bisection above (20-100 m/s, 0.5 m/s): critical speed 42.66 m/s, bracket
+  // The bisection below (20-100 m/s, 0.5 m/s): critical speed 42.66 m/s, bracket
   // [42.50, 42.81]; late amplitudes 0.0010 mm at 40 m/s (300 times below the 0.3 mm threshold)
   // and 0.97 mm at 45 m/s (a limit cycle, 3 times above). These two speeds are run here.
   const BogieFixture f;
@@ -109,8 +109,12 @@ TEST(BogieCar, NonlinearCriticalSpeedLiesBelowTheLinearOne) {
   EXPECT_GE(r.highest_stable_mps, 0.8 * linear);
 }
 
-// The full bisection (about ten runs of 150 m); the test below runs the two speeds around it.
-TEST(BogieCar, DISABLED_CriticalSpeedBisection) {
+// The full bisection (about ten runs of 150 m, labelled slow: tests/CMakeLists.txt) against
+// the independent linear reference: the bracket must be found from the wide 20-100 m/s start,
+// be no wider than the tolerance, and lie in [0.8, 1.0] of the linear critical speed with the
+// contact linearised at 0.5 mm (46.8 m/s; the reasoning in the test above). The decisions must
+// be monotone: every speed run below the bracket stable, every one above it unstable.
+TEST(BogieCar, CriticalSpeedBisectionBracketsBelowTheLinearSpeed) {
   const BogieFixture f;
   const cases::Case c = cases::load_case(test_support::source_path("cases/paper-route.json"));
   sim::CriticalSpeedOptions options;
@@ -125,6 +129,19 @@ TEST(BogieCar, DISABLED_CriticalSpeedBisection) {
                 run.late_amplitude_m * 1e3);
   std::printf("critical speed %.2f m/s, bracket [%.2f, %.2f], bracketed %d\n", r.critical_speed_mps,
               r.highest_stable_mps, r.lowest_unstable_mps, r.bracketed ? 1 : 0);
+  ASSERT_TRUE(r.bracketed);
+  EXPECT_LE(r.lowest_unstable_mps - r.highest_stable_mps, options.tolerance_mps);
+  EXPECT_GE(r.critical_speed_mps, r.highest_stable_mps);
+  EXPECT_LE(r.critical_speed_mps, r.lowest_unstable_mps);
+  for (const sim::StabilityRun& run : r.runs) {
+    EXPECT_EQ(run.stable, run.speed_mps <= r.highest_stable_mps) << run.speed_mps << " m/s";
+  }
+  const reference::LinearReference ref(
+      reference::read_linear_vehicle(test_support::source_path(kBogieCar), track::kStandardGravity),
+      reference::centred_contact(*f.contact, 0.5e-3, 2.1e11, 0.28));
+  const double linear = ref.critical_speed(1.0, 300.0, 1.0, 0.01);
+  EXPECT_LE(r.lowest_unstable_mps, linear);
+  EXPECT_GE(r.highest_stable_mps, 0.8 * linear);
 }
 
 }  // namespace
