@@ -48,7 +48,7 @@ class Criteria(unittest.TestCase):
         self.assertAlmostEqual(sum(pr.weights3(t) * a for t, a in zip([7, 6, 5, 4], read)), 0.0,
                                places=12)
         # -(210 * 1.3015 + 60 * -0.26081 + 24 * 0.0081477) / 120
-        self.assertAlmostEqual(read[1], -257.8623448 / 120, places=10)
+        self.assertAlmostEqual(read[1], -257.8619448 / 120, places=10)
 
 
 class Fig4(unittest.TestCase):
