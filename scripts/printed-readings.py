@@ -37,6 +37,7 @@ Writes DIR/printed-readings.csv and DIR/printed-readings.json; with --markdown, 
 docs/track-geometry.md.
 """
 import argparse
+import concurrent.futures
 import csv
 import itertools
 import json
@@ -181,17 +182,18 @@ def replace_shape(case, terms, coefficients):
     raise ValueError("case has no polynomial transition")
 
 
-def simulate(tcopt, case_path, row, objective, work):
+def simulate(tcopt, case_path, row, objective, work, index):
     with open(case_path) as f:
         case = json.load(f)
     case.pop("optimisation", None)
     replace_shape(case, row["terms"], row["coefficients_read"])
     # Vehicle and track files are relative to the case's folder.
-    path = os.path.join(os.path.dirname(case_path), ".printed-reading-%d.json" % os.getpid())
+    path = os.path.join(os.path.dirname(case_path),
+                        ".printed-reading-%d-%d.json" % (os.getpid(), index))
     with open(path, "w") as f:
         json.dump(case, f)
     try:
-        out = os.path.join(work, "sim")
+        out = os.path.join(work, "sim-%d" % index)
         p = subprocess.run([tcopt, "simulate", path, "--out", out, "--no-plot"],
                            capture_output=True, text=True)
         with open(os.path.join(out, "summary.json")) as f:
@@ -260,6 +262,7 @@ def main():
     ap.add_argument("--out", default="printed-readings")
     ap.add_argument("--markdown", help="write the docs table to this file")
     ap.add_argument("--no-simulate", action="store_true")
+    ap.add_argument("--jobs", type=int, default=1, help="simulations run at once")
     args = ap.parse_args()
     with open(args.plan) as f:
         plan = json.load(f)
@@ -276,8 +279,14 @@ def main():
             rows = readings(key, entry["published"])
             for r in rows:
                 r["objective"] = objective
-                if not args.no_simulate and not r["zero_wsr"]:
-                    r["status"], r["qf"], _ = simulate(args.tcopt, case_path, r, objective, work)
+            if not args.no_simulate:
+                def run(item):
+                    i, r = item
+                    if not r["zero_wsr"]:
+                        r["status"], r["qf"], _ = simulate(args.tcopt, case_path, r, objective,
+                                                           work, i)
+                with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+                    list(pool.map(run, enumerate(rows)))
             rows_by_set[key] = rows
             best[key] = min(rows, key=rank_key)
             print("%s: %d readings, best %s (%s %s)" % (key, len(rows), describe(best[key]),
