@@ -32,7 +32,8 @@ dropped terms, a changed order, a coefficient Eq. 8 moves by more than EQ8_TOLER
 WSR closest to 1, then Eq. 8 applied where the figure has tangency, and only then the
 simulated QF.
 
-Usage: printed-readings.py [--tcopt build/bin/tcopt] [--out DIR] [--markdown FILE] [--no-simulate]
+Usage: printed-readings.py [--tcopt build/bin/tcopt] [--out DIR] [--markdown FILE] [--jobs N]
+                           [--no-simulate]
 Writes DIR/printed-readings.csv and DIR/printed-readings.json; with --markdown, the table for
 docs/track-geometry.md.
 """
