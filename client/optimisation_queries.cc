@@ -1,5 +1,6 @@
 #include "client/optimisation_queries.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -109,9 +110,11 @@ int fetch_optimisation_results(const OptimisationResultsOptions& o, std::ostream
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(o.wait_s));
-  while (!ended(status.state) && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    status = client->optimisation_status(o.optimisation);
+  // Held by the coordinator until the status changes (long poll), a few seconds at a time.
+  for (auto now = std::chrono::steady_clock::now(); !ended(status.state) && now < deadline;
+       now = std::chrono::steady_clock::now()) {
+    const double left_s = std::chrono::duration<double>(deadline - now).count();
+    status = client->optimisation_status(o.optimisation, std::min(5.0, left_s), status);
   }
   if (!ended(status.state)) {
     out << proto::encode(status) << '\n';

@@ -168,6 +168,13 @@ proto::OptimisationStatusReply ServiceClient::optimisation_status(std::int64_t o
   return expect<proto::OptimisationStatusReply>(
       request(proto::OptimisationStatusRequest{optimisation}));
 }
+proto::OptimisationStatusReply ServiceClient::optimisation_status(
+    std::int64_t optimisation, double wait_s, const proto::OptimisationStatusReply& seen) {
+  wait_s = std::clamp(wait_s, 0.0, proto::kMaxStatusWaitS);
+  return expect<proto::OptimisationStatusReply>(
+      request(proto::OptimisationStatusRequest{optimisation, wait_s, seen.state, seen.evaluations},
+              wait_s));
+}
 proto::OptimisationCancelReply ServiceClient::optimisation_cancel(std::int64_t optimisation) {
   return expect<proto::OptimisationCancelReply>(
       request(proto::OptimisationCancelRequest{optimisation}));

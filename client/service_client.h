@@ -64,6 +64,10 @@ class ServiceClient {
   /// retries, so a retried submission never starts a second search.
   proto::OptimiseSubmitReply optimise_submit(const proto::OptimiseSubmit& request);
   proto::OptimisationStatusReply optimisation_status(std::int64_t optimisation);
+  /// Long poll: the status once its state or evaluations differ from `seen`'s (or it has
+  /// ended), or after `wait_s` (in [0, kMaxStatusWaitS]) the same status.
+  proto::OptimisationStatusReply optimisation_status(std::int64_t optimisation, double wait_s,
+                                                     const proto::OptimisationStatusReply& seen);
   proto::OptimisationCancelReply optimisation_cancel(std::int64_t optimisation);
 
   /// How long wait_for_results() and the optimisers' evaluators let the coordinator hold a

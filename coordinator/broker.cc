@@ -201,6 +201,7 @@ void Broker::run(const std::atomic<bool>& stop) {
       wake_at = std::min(wake_at, *held_until);
     if (b.hosted->busy())
       wake_at = std::min(wake_at, Clock::now() + HostedOptimisations::kPollInterval);
+    if (const auto held_until = b.held_statuses_due()) wake_at = std::min(wake_at, *held_until);
     // Rounded up: a poll that returns before the commit is due would only spin.
     const auto wait = std::chrono::ceil<std::chrono::milliseconds>(
         std::max(Clock::duration::zero(), wake_at - Clock::now()));
@@ -236,6 +237,7 @@ void Broker::run(const std::atomic<bool>& stop) {
     b.commit_when_due();
     b.expire_jobs();
     b.answer_waiting();
+    b.answer_held_statuses();
     const auto now = Clock::now();
     if (now >= dispatch_from) b.dispatch();
     if (now >= hosted_from) b.hosted->poll();

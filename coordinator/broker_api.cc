@@ -50,7 +50,8 @@ proto::ResultsReply results_reply(std::int64_t campaign, ResultsPage page) {
 
 std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& client,
                                                            std::string_view text,
-                                                           ResultWaiters::Waiter* park) {
+                                                           ResultWaiters::Waiter* park,
+                                                           HeldStatus* hold) {
   proto::Message m;
   try {
     m = proto::decode(text);
@@ -117,7 +118,7 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
     s.dispatch_p99_us = dispatch_latency.quantile_us(0.99);
     s.queue_wait_p50_us = queue_wait.quantile_us(0.5);
     s.queue_wait_p99_us = queue_wait.quantile_us(0.99);
-    s.held_requests = static_cast<std::int64_t>(waiting_requests.size());
+    s.held_requests = static_cast<std::int64_t>(waiting_requests.size() + held_statuses.size());
     return s;
   }
   if (auto* status = std::get_if<proto::StatusRequest>(&m)) {
@@ -148,7 +149,8 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
     }
     return proto::ProgressReply{progress->study};
   }
-  if (auto answer = on_hosted_request(m)) return answer;
+  if (auto answer = on_hosted_request(m, hold)) return answer;
+  if (std::holds_alternative<proto::OptimisationStatusRequest>(m)) return std::nullopt;  // held
   if (auto* cancel = std::get_if<proto::CancelRequest>(&m)) {
     std::set<std::int64_t> running_ids;
     for (const auto& [id, entry] : running) {
@@ -167,21 +169,19 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
                       "the client API does not accept '" + std::string(proto::type_name(m)) + "'"};
 }
 
-std::optional<proto::Message> Broker::Impl::on_hosted_request(const proto::Message& m) {
+bool Broker::Impl::status_news(const proto::OptimisationStatusReply& now,
+                               const proto::OptimisationStatusRequest& seen) {
+  const bool ended = now.state == "done" || now.state == "failed" || now.state == "cancelled";
+  return ended || now.state != seen.seen_state || now.evaluations != seen.seen_evaluations;
+}
+
+std::optional<proto::Message> Broker::Impl::on_hosted_request(const proto::Message& m,
+                                                              HeldStatus* hold) {
   const auto not_found = [](std::int64_t id) {
     return proto::Error{std::string(proto::error_code::kNotFound),
                         "optimisation: " + std::to_string(id) + " does not exist"};
   };
   if (const auto* submit = std::get_if<proto::OptimiseSubmit>(&m)) {
-    if (options.keys.enabled) {
-      // Its process would be a client of this coordinator, and a client needs a key of its own
-      // in allowed_clients: not there yet (docs/service.md, "Hosted optimisations").
-      ++counters.refused;
-      return proto::Error{std::string(proto::error_code::kRefused),
-                          "optimise_submit: this coordinator runs with CURVE keys, and hosted "
-                          "optimisations do not have client keys yet; run tcopt optimise --to "
-                          "with your own keys instead"};
-    }
     try {
       return hosted->submit(*submit);
     } catch (const InputError& e) {
@@ -193,8 +193,14 @@ std::optional<proto::Message> Broker::Impl::on_hosted_request(const proto::Messa
     }
   }
   if (const auto* status = std::get_if<proto::OptimisationStatusRequest>(&m)) {
-    if (auto reply = hosted->status(status->optimisation)) return *reply;
-    return not_found(status->optimisation);
+    auto reply = hosted->status(status->optimisation);
+    if (!reply) return not_found(status->optimisation);
+    if (status->wait_s > 0.0 && hold && held_statuses.size() < kMaxHeldStatuses &&
+        !status_news(*reply, *status)) {
+      *hold = {{}, *status, Clock::now() + seconds(status->wait_s)};
+      return std::nullopt;
+    }
+    return *reply;
   }
   if (const auto* cancel = std::get_if<proto::OptimisationCancelRequest>(&m)) {
     if (auto reply = hosted->cancel(cancel->optimisation)) return *reply;
@@ -221,11 +227,17 @@ void Broker::Impl::on_api_frames(std::vector<zmq::message_t> frames) {
   }
   std::optional<proto::Message> answer;
   ResultWaiters::Waiter park;
+  HeldStatus hold;  // its request's optimisation stays 0 unless the request is to be held
   try {
-    answer = on_api_request(frames[0].to_string(), frames[2].to_string_view(), &park);
+    answer = on_api_request(frames[0].to_string(), frames[2].to_string_view(), &park, &hold);
   } catch (const std::exception& e) {
     spdlog::error("coordinator: request failed: {}", proto::printable(e.what()));
     answer = proto::Error{std::string(proto::error_code::kInternal), proto::printable(e.what())};
+  }
+  if (!answer && hold.request.optimisation != 0) {
+    for (const auto& frame : envelope) hold.envelope.push_back(frame.to_string());
+    held_statuses.push_back(std::move(hold));
+    return;
   }
   if (!answer) {
     for (const auto& frame : envelope) park.envelope.push_back(frame.to_string());
@@ -257,6 +269,49 @@ void Broker::Impl::answer_waiting() {
             proto::Error{std::string(proto::error_code::kInternal), proto::printable(e.what())});
     }
   }
+}
+
+std::optional<Broker::Impl::Clock::time_point> Broker::Impl::held_statuses_due() const {
+  if (held_statuses.empty()) return std::nullopt;
+  auto due = next_status_check;
+  for (const auto& h : held_statuses) due = std::min(due, h.until);
+  return due;
+}
+
+void Broker::Impl::answer_held_statuses() {
+  const auto now = Clock::now();
+  if (held_statuses.empty() || now < *held_statuses_due()) return;
+  const bool compare = now >= next_status_check;
+  if (compare) next_status_check = now + HostedOptimisations::kPollInterval;
+  // One status per optimisation per check, however many clients follow it.
+  std::map<std::int64_t, std::optional<proto::OptimisationStatusReply>> statuses;
+  const auto status_of = [&](std::int64_t id) -> const auto& {
+    auto it = statuses.find(id);
+    if (it == statuses.end()) it = statuses.emplace(id, hosted->status(id)).first;
+    return it->second;
+  };
+  std::vector<HeldStatus> still;
+  for (auto& h : held_statuses) {
+    if (!compare && now < h.until) {
+      still.push_back(std::move(h));
+      continue;
+    }
+    const auto& status = status_of(h.request.optimisation);
+    if (status && now < h.until && !status_news(*status, h.request)) {
+      still.push_back(std::move(h));
+      continue;
+    }
+    std::vector<zmq::message_t> envelope;
+    for (const auto& frame : h.envelope) envelope.emplace_back(frame.data(), frame.size());
+    if (status) {
+      reply(envelope, *status);
+    } else {
+      reply(envelope, proto::Error{std::string(proto::error_code::kNotFound),
+                                   "optimisation: " + std::to_string(h.request.optimisation) +
+                                       " does not exist"});
+    }
+  }
+  held_statuses = std::move(still);
 }
 
 void Broker::Impl::read_api_messages() {

@@ -56,6 +56,8 @@ inline constexpr auto kCommitSpacing = std::chrono::milliseconds(5);
 inline constexpr std::size_t kMaxCommitGroup = 2000;
 /// Results requests held open at most (long poll); beyond, a request is answered at once.
 inline constexpr std::size_t kMaxWaitingRequests = 4096;
+/// Optimisation status requests held open at most (long poll), beside the results requests.
+inline constexpr std::size_t kMaxHeldStatuses = 4096;
 
 inline std::string job_wire_id(std::int64_t id) { return "j" + std::to_string(id); }
 
@@ -143,6 +145,17 @@ struct Broker::Impl {
   };
   std::vector<Accepted> accepted;
   ResultWaiters waiting_requests{broker_internal::kMaxWaitingRequests};
+  /// An optimisation_status request held open (long poll) until the optimisation's state or
+  /// evaluations differ from what the client saw, or its wait is up.
+  struct HeldStatus {
+    std::vector<std::string> envelope;  ///< the request's routing frames, for the reply
+    proto::OptimisationStatusRequest request;
+    Clock::time_point until;
+  };
+  std::vector<HeldStatus> held_statuses;  ///< in the order held; at most kMaxHeldStatuses
+  /// When the held statuses are next compared with the optimisations' (their progress files
+  /// are read at most every HostedOptimisations::kPollInterval).
+  Clock::time_point next_status_check{};
   LatencyRecord dispatch_latency;   ///< from sendable (queued, a slot free) to sent
   LatencyRecord queue_wait;         ///< from queued to sent
   int commit_groups = 0;            ///< groups committed (or about to be), for fault injection
@@ -162,6 +175,14 @@ struct Broker::Impl {
     h.max_running = options.max_hosted_optimisations;
     h.directory = options.store_directory / "optimisations";
     h.api_endpoint = options.api_endpoint;
+    if (options.keys.enabled) {
+      // The children are clients of this coordinator: a pair of their own, fresh at every
+      // start, accepted beside the users' keys and never written outside the store.
+      const auto pair = transport::generate_curve_keys();
+      options.keys.allowed_clients.insert(pair.public_key);
+      h.keys_directory = options.store_directory / "optimisations" / "keys";
+      transport::write_client_key_directory(h.keys_directory, options.keys.server.public_key, pair);
+    }
     hosted.emplace(store, *evaluator, h);
   }
 
@@ -279,12 +300,27 @@ struct Broker::Impl {
 
   /// `client`: the routing id of the connection the request came on. nullopt: a results
   /// request to hold open (long poll), described in `*park`, answered by answer_waiting().
+  /// nullopt with `*hold` set: an optimisation_status request to hold open (long poll),
+  /// answered by answer_held_statuses(). Null `park` or `hold`: every request answered now.
   std::optional<proto::Message> on_api_request(const std::string& client, std::string_view text,
-                                               ResultWaiters::Waiter* park);
+                                               ResultWaiters::Waiter* park,
+                                               HeldStatus* hold = nullptr);
 
   /// A hosted optimisation's request (optimise_submit, optimisation_status,
-  /// optimisation_cancel) answered; nullopt for any other message.
-  std::optional<proto::Message> on_hosted_request(const proto::Message& m);
+  /// optimisation_cancel) answered; nullopt for any other message, and for a status request
+  /// to hold (then described in `*hold`).
+  std::optional<proto::Message> on_hosted_request(const proto::Message& m, HeldStatus* hold);
+
+  /// Whether a status differs from what a long-polling client saw, or can change no more.
+  static bool status_news(const proto::OptimisationStatusReply& now,
+                          const proto::OptimisationStatusRequest& seen);
+
+  /// Answers the held status requests whose optimisation changed (state or evaluations) or
+  /// ended, or whose time is up; compares at most every HostedOptimisations::kPollInterval.
+  void answer_held_statuses();
+
+  /// When the loop must wake for the held status requests; nullopt when none is held.
+  std::optional<Clock::time_point> held_statuses_due() const;
 
   void on_api_frames(std::vector<zmq::message_t> frames);
 

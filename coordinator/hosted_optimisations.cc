@@ -256,17 +256,20 @@ void HostedOptimisations::start(std::int64_t id) {
     std::ofstream(log, std::ios::app)
         << "coordinator: start " << stored->starts + 1 << " of optimisation " << id << " at "
         << local_time_now() << '\n';
-    const std::vector<std::string> argv = {binary_,
-                                           "optimise",
-                                           case_file.string(),
-                                           "--to",
-                                           options_.api_endpoint,
-                                           "--out",
-                                           dir.string(),
-                                           "--progress-file",
-                                           progress.string(),
-                                           "--exit-with-parent",
-                                           std::to_string(getpid())};
+    std::vector<std::string> argv = {binary_,
+                                     "optimise",
+                                     case_file.string(),
+                                     "--to",
+                                     options_.api_endpoint,
+                                     "--out",
+                                     dir.string(),
+                                     "--progress-file",
+                                     progress.string(),
+                                     "--exit-with-parent",
+                                     std::to_string(getpid())};
+    if (!options_.keys_directory.empty()) {
+      argv.insert(argv.end(), {"--keys", options_.keys_directory.string()});
+    }
     children_[id].process = std::make_unique<ChildProcess>(argv, log.string());
     spdlog::info("coordinator: optimisation {} started (pid {}) into {}", id,
                  children_[id].process->pid(), dir.string());

@@ -30,6 +30,9 @@ struct HostedOptions {
   std::filesystem::path directory;
   /// The endpoint the children send their batches to: the coordinator's own API.
   std::string api_endpoint;
+  /// The client key directory the children connect with (`--keys`), when the coordinator
+  /// runs with CURVE keys; empty: plain.
+  std::filesystem::path keys_directory;
   /// The tcopt executable the children run; empty: the running one.
   std::string tcopt_binary;
 };

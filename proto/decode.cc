@@ -342,7 +342,20 @@ Message read_optimise_submit_reply(JsonReader& r) {
 }
 
 Message read_optimisation_status(JsonReader& r) {
-  return OptimisationStatusRequest{read_integer(r, "optimisation", 1, kMaxCount)};
+  OptimisationStatusRequest m;
+  m.optimisation = read_integer(r, "optimisation", 1, kMaxCount);
+  if (!r.has("wait_s")) {
+    for (const char* key : {"seen_state", "seen_evaluations"}) {
+      if (r.has(key)) throw InputError(r.field(key), "is allowed only with wait_s (long poll)");
+    }
+    return m;
+  }
+  m.wait_s = r.number("wait_s");
+  require_in_range(r.field("wait_s"), m.wait_s, 0.0, kMaxStatusWaitS);
+  // What the client last saw: the long poll answers once the status differs from it.
+  m.seen_state = read_optimisation_state(r, "seen_state");
+  m.seen_evaluations = read_integer(r, "seen_evaluations", 0, kMaxCount);
+  return m;
 }
 
 Message read_optimisation_status_reply(JsonReader& r) {

@@ -142,7 +142,15 @@ json body(const OptimiseSubmit& m) {
 json body(const OptimiseSubmitReply& m) {
   return {{"optimisation", m.optimisation}, {"created", m.created}};
 }
-json body(const OptimisationStatusRequest& m) { return {{"optimisation", m.optimisation}}; }
+json body(const OptimisationStatusRequest& m) {
+  json j = {{"optimisation", m.optimisation}};
+  if (m.wait_s > 0.0) {
+    j["wait_s"] = m.wait_s;
+    j["seen_state"] = m.seen_state;
+    j["seen_evaluations"] = m.seen_evaluations;
+  }
+  return j;
+}
 json body(const OptimisationStatusReply& m) {
   json j = {{"optimisation", m.optimisation},
             {"name", m.name},

@@ -257,6 +257,13 @@ struct OptimiseSubmitReply {
 
 struct OptimisationStatusRequest {
   std::int64_t optimisation = 0;
+  /// Long poll: while the optimisation's state is `seen_state` and its evaluations are
+  /// `seen_evaluations` (what the client last saw) and it has not ended, the coordinator
+  /// holds the reply until either changes or this many seconds have passed, in
+  /// [0, kMaxStatusWaitS]. 0 (the default): reply at once; the seen_ fields go with it only.
+  double wait_s = 0.0;
+  std::string seen_state;             ///< queued, running, done, failed, cancelled
+  std::int64_t seen_evaluations = 0;  ///< the `evaluations` of the status last seen
 };
 
 /// Where a hosted optimisation stands. `evaluations`, `best` and `termination` come from the

@@ -36,6 +36,9 @@ inline constexpr std::size_t kMaxHeartbeatJobs = 512;       ///< job ids in one 
 inline constexpr std::size_t kMaxResultsPerReply = 1000;
 /// The longest a results request may ask the coordinator to hold its reply (long poll).
 inline constexpr double kMaxResultsWaitS = 10.0;
+/// The longest an optimisation_status request may ask the coordinator to hold its reply
+/// until the optimisation's state or evaluations change (long poll).
+inline constexpr double kMaxStatusWaitS = 10.0;
 /// Points in one progress report, and samples of its best shape.
 inline constexpr std::size_t kMaxProgressPoints = 1000;
 inline constexpr std::size_t kMaxShapeSamples = 1000;

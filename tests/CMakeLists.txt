@@ -45,7 +45,9 @@ set_tests_properties(deploy_files PROPERTIES
 
 # Slurm end to end: a private single-node cluster (munge, slurmctld, slurmd) runs
 # deploy/slurm/tcopt-allocation.sbatch (once to the end, once with a worker step cancelled)
-# and deploy/slurm/tcopt-workers.sbatch (an array joining a coordinator outside Slurm).
+# and deploy/slurm/tcopt-workers.sbatch (an array joining a coordinator outside Slurm), and
+# a hosted optimisation handed to a `serve` allocation by deploy/slurm/submit-hosted.sh from a
+# shell that is killed once the script has returned.
 add_test(NAME slurm_allocation
   COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_allocation_test.sh
           $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})

@@ -63,6 +63,15 @@ void write_key_directory(const std::filesystem::path& directory) {
   write_file(directory / "allowed_workers", worker.public_key, false);
 }
 
+void write_client_key_directory(const std::filesystem::path& directory,
+                                const std::string& server_public, const CurveKeyPair& client) {
+  std::filesystem::create_directories(directory);
+  chmod(directory.c_str(), 0700);
+  write_file(directory / "server.public", server_public, false);
+  write_file(directory / "client.public", client.public_key, false);
+  write_file(directory / "client.secret", client.secret_key, true);
+}
+
 namespace {
 
 std::set<std::string> read_allowed_keys(const std::filesystem::path& allowed) {

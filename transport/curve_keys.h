@@ -41,6 +41,11 @@ struct ClientKeys {
 /// workers server.public and worker.*. Throws InputError naming the file for a missing or
 /// bad key.
 void write_key_directory(const std::filesystem::path& directory);
+/// A client's key directory (server.public, client.public, client.secret; the directory and
+/// the secret readable by their owner only) for `client`, a pair the coordinator with
+/// `server_public` accepts: what a coordinator's own hosted optimisations connect with.
+void write_client_key_directory(const std::filesystem::path& directory,
+                                const std::string& server_public, const CurveKeyPair& client);
 ServerKeys load_server_keys(const std::filesystem::path& directory);
 ClientKeys load_client_keys(const std::filesystem::path& directory);
 ClientKeys load_worker_keys(const std::filesystem::path& directory);

@@ -5,8 +5,10 @@ real coordinator and 2 workers started here, on tests/data/short-route-optimise.
 - a case naming a file is refused client-side (ValueError naming the field), nothing sent;
 - a submission whose first reply is lost is retried with the same fresh key: one
   optimisation, the retry's reply "created" false; a key given twice returns the same id;
-- follow_optimisation() yields changing statuses to done; optimisation_results() reads the
-  steps as a DataFrame and the optimum, the same as `tcopt results --optimisation` copies;
+- follow_optimisation() (the status's long poll) yields changing statuses to done;
+  optimisation_results() reads the steps as a DataFrame and the optimum, the same as
+  `tcopt results --optimisation` copies; a long poll of a done one is answered at once, of a
+  running one once its evaluations move on;
 - a second, long one is cancelled while running and stays cancelled; its results and an
   unknown id are refused.
 
@@ -126,7 +128,7 @@ def main():
                 failures.check(e.code == "not_found", f"optimisation 3: {e}")
 
             # Followed to its end: each status yielded differs from the one before.
-            statuses = list(client.follow_optimisation(1, interval_s=0.05, timeout_s=60))
+            statuses = list(client.follow_optimisation(1, wait_s=2.0, timeout_s=60))
             final = statuses[-1]
             failures.check(final["state"] == "done",
                            f"optimisation 1 ended {final['state']}: {final.get('message')}")
@@ -138,6 +140,16 @@ def main():
                            f"evaluations went back: {seen}")
             failures.check(1 <= final["evaluations"] <= 6 and final["budget"] == 6,
                            f"{final['evaluations']} of {final['budget']} evaluations")
+            # The status's long poll: answered at once for an ended one, whatever the wait.
+            asked = time.monotonic()
+            held = client.optimisation_status(1, wait_s=5.0, seen=final)
+            failures.check(time.monotonic() - asked < 4.0 and held["state"] == "done",
+                           f"a long poll of a done one took {time.monotonic() - asked:.1f} s")
+            try:
+                client.optimisation_status(1, wait_s=1.0)
+                failures.append("a long poll without `seen` was sent")
+            except ValueError as e:
+                failures.check(str(e).startswith("wait_s:"), f"without seen: {e}")
             once_more = list(client.follow_optimisation(1))
             failures.check(len(once_more) == 1 and once_more[0]["state"] == "done",
                            f"following an ended one: {once_more}")
@@ -177,11 +189,19 @@ def main():
             except OptimisationUnavailable as e:
                 failures.check("no outputs yet" in str(e) and e.status["optimisation"] == long_id,
                                f"results while it runs: {e}")
-            for status in client.follow_optimisation(long_id, interval_s=0.05, timeout_s=60):
+            for status in client.follow_optimisation(long_id, wait_s=2.0, timeout_s=60):
                 if status["evaluations"] >= 1:
                     break
+            # Held until its evaluations move on from those seen, well before the wait is up.
+            asked = time.monotonic()
+            moved = client.optimisation_status(long_id, wait_s=10.0, seen=status)
+            failures.check(moved["evaluations"] != status["evaluations"]
+                           or moved["state"] != status["state"],
+                           f"a long poll answered unchanged: {status} then {moved}")
+            failures.check(time.monotonic() - asked < 9.0,
+                           f"a long poll of a running one took {time.monotonic() - asked:.1f} s")
             try:
-                for _ in client.follow_optimisation(long_id, interval_s=0.05, timeout_s=0.3):
+                for _ in client.follow_optimisation(long_id, wait_s=2.0, timeout_s=0.3):
                     pass
                 failures.append("following a running one past timeout_s raised nothing")
             except TimeoutError as e:

@@ -7,7 +7,12 @@
 #     job array joining it: the same sweep, sent by a client, completes;
 #  3. the allocation script again, and worker step 0 is cancelled (scancel of the job step) while
 #     it holds a job that is being evaluated: the coordinator re-dispatches that job to the
-#     other worker and every job completes exactly once.
+#     other worker and every job completes exactly once;
+#  4. hosted optimisations: the allocation script with `serve` (a coordinator and 2 workers),
+#     and deploy/slurm/submit-hosted.sh run from a "login shell" in a session of its own: it
+#     prints the optimisation's id and exits while the search has not ended, the session is
+#     then killed (SIGKILL to its process group), and the optimisation still runs to done, its
+#     outputs fetched with tcopt results; the allocation then ends by itself, idle.
 # Everything binds to 127.0.0.1. Fails (does not skip) when Slurm is missing or cannot start.
 # usage: slurm_allocation_test.sh TCOPT_BINARY SOURCE_DIR
 set -euo pipefail
@@ -31,12 +36,18 @@ show_logs() {
   for f in "$work"/*/log/*.log "$work"/*.out; do
     [ -f "$f" ] && { echo "--- $f (last 30 lines)"; tail -30 "$f"; }
   done
+  for f in "$work"/*/store/optimisations/*/optimise.log "$work"/login/submit.*; do
+    [ -f "$f" ] && { echo "--- $f (last 30 lines)"; tail -30 "$f"; }
+  done
   return 0
 }
 
 coordinator_pid=""
+login_pid=""
 cleanup() {
   set +e
+  # The "login shell" of the hosted phase: its whole session, by its leader's pid.
+  if [ -n "$login_pid" ]; then kill -KILL -- "-$login_pid" 2>/dev/null; fi
   # The coordinator of the worker-array phase runs outside Slurm.
   if [ -n "$coordinator_pid" ]; then kill "$coordinator_pid"; wait "$coordinator_pid"; fi
   # Cancels what is left in the cluster, then stops every process it started, by pid.
@@ -215,5 +226,72 @@ done
 echo "sweep with a cancelled worker (Slurm job $job): $expected of $expected jobs ok, each" \
   "completed once; job ${interrupted[0]} was being evaluated on worker 0 when it was cancelled;" \
   "re-queued and run on slurm-$job-1: ${interrupted[*]}; in $(($(date +%s) - t0)) s"
+# 4. Hosted optimisations: submitted from a login shell that is killed once the script has
+# returned; the coordinator allocation runs the search to its end, then ends by itself.
+t0=$(date +%s)
+run="$work/hosted"
+login="$work/login"
+mkdir -p "$login"
+port=$((26000 + 2 * (RANDOM % 3000)))
+job=$(TCOPT_PORT=$port TCOPT_IDLE_EXIT_S=1 TCOPT_POLL_S=1 sbatch --parsable --ntasks=2 \
+  --job-name=tcopt-test-hosted --output="$work/hosted.out" \
+  "$src/deploy/slurm/tcopt-allocation.sbatch" "$run" serve) ||
+  fail "sbatch refused the coordinator allocation (serve)"
+# The login shell: a session of its own (setsid), which outlives the script it ran, as a
+# terminal's shell does, until it is killed.
+setsid bash -c '"$1" "$2" "$3" >"$4/submit.out" 2>"$4/submit.err"; echo $? >"$4/submit.rc"
+  exec sleep 600' login "$src/deploy/slurm/submit-hosted.sh" "$run" \
+  "$data/slurm-hosted-case.json" "$login" &
+login_pid=$!
+until [ -s "$login/submit.rc" ]; do
+  check_budget "waiting for submit-hosted.sh to return"
+  kill -0 "$login_pid" 2>/dev/null || fail "the login shell ended before submit-hosted.sh returned"
+  sleep 0.2
+done
+[ "$(cat "$login/submit.rc")" = 0 ] || fail "submit-hosted.sh exited with $(cat "$login/submit.rc")"
+id=$(sed -n 's/.*"optimisation":\([0-9][0-9]*\).*/\1/p' "$login/submit.out")
+[ -n "$id" ] || fail "submit-hosted.sh printed no optimisation id: $(cat "$login/submit.out")"
+grep -qx "$id" "$run/hosted-ids" || fail "optimisation $id is not listed in $run/hosted-ids"
+read -r endpoint _ <"$run/endpoint"
+status_of() { "$tcopt" status --optimisation "$id" --to "$endpoint" --keys "$run/keys"; }
+submitted_state=$(status_of | sed -n 's/.*"state":"\([a-z]*\)".*/\1/p')
+case "$submitted_state" in
+  queued | running) ;;
+  *) fail "optimisation $id was '$submitted_state' when submit-hosted.sh had returned" \
+    "(expected queued or running: the test must kill the shell before the search ends)" ;;
+esac
+kill -KILL -- "-$login_pid" || fail "could not kill the login shell's session"
+wait "$login_pid" 2>/dev/null || true
+kill -0 "$login_pid" 2>/dev/null && fail "the login shell survived SIGKILL"
+login_pid=""
+echo "submit-hosted.sh returned optimisation $id ($submitted_state) in" \
+  "$(($(date +%s) - t0)) s; its login shell killed"
+
+"$tcopt" results --optimisation "$id" --out "$run/fetched" --wait-s 200 --to "$endpoint" \
+  --keys "$run/keys" >"$login/results.out" 2>&1 ||
+  fail "tcopt results of optimisation $id: $(cat "$login/results.out")"
+final=$(status_of) || fail "no status of optimisation $id after its end"
+state=$(sed -n 's/.*"state":"\([a-z]*\)".*/\1/p' <<<"$final")
+evaluations=$(sed -n 's/.*"evaluations":\([0-9]*\).*/\1/p' <<<"$final")
+starts=$(sed -n 's/.*"starts":\([0-9]*\).*/\1/p' <<<"$final")
+[ "$state" = done ] || fail "optimisation $id ended $state: $final"
+[ "$starts" = 1 ] || fail "optimisation $id was started $starts times (expected once): $final"
+[ "$evaluations" -ge 3 ] && [ "$evaluations" -le 12 ] ||
+  fail "optimisation $id took $evaluations evaluations (budget 12): $final"
+for f in steps.csv optimum.json shapes.csv initial/summary.json optimum/summary.json; do
+  [ -f "$run/fetched/$f" ] || fail "tcopt results fetched no $f"
+done
+steps=$(($(wc -l <"$run/fetched/steps.csv") - 1))
+[ "$steps" -eq "$evaluations" ] ||
+  fail "steps.csv has $steps rows for $evaluations evaluations"
+wait_for_job "$job" 120
+grep -q "all 1 hosted optimisation(s) ended" "$work/hosted.out" ||
+  fail "the coordinator allocation did not end as idle"
+grep -q "exited with 0" "$work/hosted.out" || fail "the coordinator allocation did not exit 0"
+[ ! -e "$run/endpoint" ] || fail "the ended allocation left $run/endpoint behind"
+echo "hosted optimisation $id (Slurm job $job): done after $evaluations evaluations with its" \
+  "submitting shell killed, outputs fetched; the allocation ended idle; in" \
+  "$(($(date +%s) - t0)) s"
+
 ok_to_remove=1
 echo "PASS in $(($(date +%s) - started)) s"

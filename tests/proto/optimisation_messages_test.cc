@@ -80,6 +80,34 @@ TEST(OptimisationMessages, StatusAndCancelRequestsTakeAPositiveId) {
   EXPECT_EQ(refusal(cancel), "invalid: optimisation: -3 is outside [1, 9007199254740992]");
 }
 
+TEST(OptimisationMessages, StatusLongPollRoundTripsAndRefusesEachBadFieldNamingIt) {
+  OptimisationStatusRequest held{5, 2.5, "running", 12};
+  const OptimisationStatusRequest back = round_trip(held);
+  EXPECT_EQ(back.optimisation, 5);
+  EXPECT_EQ(back.wait_s, 2.5);
+  EXPECT_EQ(back.seen_state, "running");
+  EXPECT_EQ(back.seen_evaluations, 12);
+  // Without a wait, the message is the plain request of before.
+  EXPECT_EQ(json::parse(encode(OptimisationStatusRequest{5})).count("wait_s"), 0u);
+  EXPECT_EQ(json::parse(encode(OptimisationStatusRequest{5})).count("seen_state"), 0u);
+
+  const json j = json::parse(encode(held));
+  EXPECT_EQ(refusal(with(j, "wait_s", 10.5)), "invalid: wait_s: must be in [0, 10], got 10.5");
+  EXPECT_EQ(refusal(with(j, "wait_s", -1)), "invalid: wait_s: must be in [0, 10], got -1");
+  EXPECT_EQ(refusal(with(j, "wait_s", "5")).rfind("invalid: wait_s", 0), 0u);
+  EXPECT_EQ(refusal(with(j, "seen_state", "paused")),
+            "invalid: seen_state: 'paused' is not one of queued, running, done, failed, "
+            "cancelled");
+  EXPECT_EQ(refusal(with(j, "seen_evaluations", -1)),
+            "invalid: seen_evaluations: -1 is outside [0, 9007199254740992]");
+  json no_seen = j;
+  no_seen.erase("seen_evaluations");
+  EXPECT_EQ(refusal(no_seen).rfind("invalid: seen_evaluations", 0), 0u) << refusal(no_seen);
+  json no_wait = j;
+  no_wait.erase("wait_s");
+  EXPECT_EQ(refusal(no_wait), "invalid: seen_state: is allowed only with wait_s (long poll)");
+}
+
 TEST(OptimisationMessages, RepliesRoundTrip) {
   const OptimiseSubmitReply submitted = round_trip(OptimiseSubmitReply{7, false});
   EXPECT_EQ(submitted.optimisation, 7);

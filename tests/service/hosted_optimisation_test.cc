@@ -254,19 +254,35 @@ TEST(HostedOptimisation, AMalformedSubmissionIsRefusedNamingTheField) {
   EXPECT_EQ(follow(*client, ok.optimisation).state, "done");
 }
 
-// Its child would be a client without a key of its own: refused, said so, nothing stored.
-TEST(HostedOptimisation, ACoordinatorWithCurveKeysRefusesItForNow) {
+// With CURVE keys, its child connects with a client key pair of its own, made by the
+// coordinator at its start and accepted beside the users' keys: the optimisation runs to its
+// end, and its keys never leave the store (the directory and the secret its owner's only).
+TEST(HostedOptimisation, ACoordinatorWithCurveKeysRunsItWithAKeyOfItsOwn) {
   ServiceUnderTest svc("hosted_curve");
   const auto keys = svc.dir() / "keys";
   ASSERT_EQ(run_tcopt("keys --out " + keys.string()).exit_code, 0);
   svc.start_coordinator({"--keys", keys.string()});
+  svc.start_worker({"--keys", keys.string()});
   coordinator::ServiceClient client(svc.api_endpoint(), transport::load_client_keys(keys), 10.0);
-  EXPECT_THAT(refusal([&] {
-                client.optimise_submit({hosted_case(0.0, 8), "k", ""});
-              }),
-              HasSubstr("refused: optimise_submit: this coordinator runs with CURVE keys"));
-  EXPECT_THAT(refusal([&] { client.optimisation_status(1); }),
-              HasSubstr("not_found: optimisation: 1 does not exist"));
+  ASSERT_TRUE(wait_until([&] { return client.status(0).workers == 1; }, 10.0));
+  const auto id = client.optimise_submit({hosted_case(0.0, 8), "k", ""}).optimisation;
+  const auto status = follow(client, id);
+  EXPECT_EQ(status.state, "done") << status.message;
+  EXPECT_GE(status.evaluations, 1);
+
+  const auto own = svc.dir() / "store" / "optimisations" / "keys";
+  const auto own_keys = transport::load_client_keys(own);
+  EXPECT_NE(own_keys.client.public_key, transport::load_client_keys(keys).client.public_key);
+  EXPECT_EQ(own_keys.server_public_key, transport::load_client_keys(keys).server_public_key);
+  namespace fs = std::filesystem;
+  EXPECT_EQ(fs::status(own).permissions() & (fs::perms::group_all | fs::perms::others_all),
+            fs::perms::none);
+  EXPECT_EQ(fs::status(own / "client.secret").permissions() &
+                (fs::perms::group_all | fs::perms::others_all),
+            fs::perms::none);
+  // A client with no key is still kept out (plain connections fail the CURVE handshake).
+  coordinator::ServiceClient plain(svc.api_endpoint(), transport::ClientKeys{}, 1.0);
+  EXPECT_THROW(plain.optimisation_status(id), std::exception);
 }
 
 TEST(HostedOptimisation, ACoordinatorKilledMidSearchResumesItAsTheSameSearch) {

@@ -178,41 +178,57 @@ class Client:
             message["name"] = name
         return self.request(message)
 
-    def optimisation_status(self, optimisation):
+    def optimisation_status(self, optimisation, wait_s=0.0, seen=None):
         """Where a hosted optimisation stands: state (queued, running, done, failed,
         cancelled), evaluations of its budget, best (absent until there is one), objective,
-        termination, message, directory (on the coordinator's machine), starts."""
-        return self.request({"type": "optimisation_status", "optimisation": int(optimisation)})
+        termination, message, directory (on the coordinator's machine), starts.
+
+        Long poll: with `wait_s` > 0 (s, at most 10) and `seen` (the status dict last
+        received), the coordinator holds the reply until the state or the evaluations differ
+        from `seen`'s, or `wait_s` has passed (the same status comes back then)."""
+        message = {"type": "optimisation_status", "optimisation": int(optimisation)}
+        if wait_s > 0:
+            if seen is None:
+                raise ValueError("wait_s: a long poll needs `seen`, the status last received")
+            message.update(wait_s=float(wait_s), seen_state=seen["state"],
+                           seen_evaluations=int(seen.get("evaluations", 0)))
+        return self.request(message, held_s=max(0.0, float(wait_s)))
 
     def cancel_optimisation(self, optimisation):
         """Stops a queued or running optimisation; the reply's state is cancelled, or the done
         or failed it had reached before."""
         return self.request({"type": "optimisation_cancel", "optimisation": int(optimisation)})
 
-    def follow_optimisation(self, optimisation, interval_s=1.0, timeout_s=3600.0):
+    def follow_optimisation(self, optimisation, wait_s=5.0, timeout_s=3600.0):
         """Yields the optimisation's status dict first and then whenever its state or number
         of evaluations changes, until it is done, failed or cancelled (that status is the
         last one yielded); TimeoutError when it has not ended after `timeout_s`.
 
-        optimisation_status has no long poll (no wait field, unlike a results request), so
-        this asks every `interval_s` seconds. A coordinator restarting meanwhile costs a
-        request's retries, not the generator (each request retries up to the client's
-        timeout_s)."""
+        Each request after the first is a long poll: the coordinator holds it until the
+        status changes or `wait_s` seconds (at most 10) have passed, so a change arrives
+        within about 0.1 s of the optimisation's progress file showing it, and a quiet
+        optimisation costs one request per `wait_s`. A coordinator restarting meanwhile
+        costs a request's retries, not the generator (each request retries up to the
+        client's timeout_s)."""
+        wait_s = min(max(float(wait_s), 0.0), 10.0)
         deadline = time.monotonic() + float(timeout_s)
-        seen = None
-        while True:
-            status = self.optimisation_status(optimisation)
-            now = (status["state"], status.get("evaluations", 0))
-            if now != seen:
-                seen = now
-                yield status
-            if status["state"] in ENDED_STATES:
-                return
-            if time.monotonic() >= deadline:
+        status = self.optimisation_status(optimisation)
+        yield status
+        while status["state"] not in ENDED_STATES:
+            left_s = deadline - time.monotonic()
+            if left_s <= 0:
                 raise TimeoutError(f"optimisation {optimisation} still {status['state']} after "
-                                   f"{timeout_s} s ({now[1]} of {status.get('budget', 0)} "
-                                   "evaluation(s))")
-            time.sleep(max(0.0, min(float(interval_s), deadline - time.monotonic())))
+                                   f"{timeout_s} s ({status.get('evaluations', 0)} of "
+                                   f"{status.get('budget', 0)} evaluation(s))")
+            wait = min(wait_s, left_s)
+            now = self.optimisation_status(optimisation, wait, status) if wait > 0 else \
+                self.optimisation_status(optimisation)
+            if (now["state"], now.get("evaluations", 0)) != \
+                    (status["state"], status.get("evaluations", 0)):
+                yield now
+            status = now
+            if wait_s == 0:
+                time.sleep(min(0.05, max(0.0, deadline - time.monotonic())))
 
     def optimisation_results(self, optimisation):
         """The outputs of a done optimisation: (steps, optimum), steps.csv as a pandas
