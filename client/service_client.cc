@@ -165,8 +165,9 @@ proto::OptimiseSubmitReply ServiceClient::optimise_submit(const proto::OptimiseS
   return expect<proto::OptimiseSubmitReply>(request(keyed));
 }
 proto::OptimisationStatusReply ServiceClient::optimisation_status(std::int64_t optimisation) {
-  return expect<proto::OptimisationStatusReply>(
-      request(proto::OptimisationStatusRequest{optimisation}));
+  proto::OptimisationStatusRequest r;
+  r.optimisation = optimisation;
+  return expect<proto::OptimisationStatusReply>(request(r));
 }
 proto::OptimisationStatusReply ServiceClient::optimisation_status(
     std::int64_t optimisation, double wait_s, const proto::OptimisationStatusReply& seen) {
