@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "client/submission_parts.h"
 #include "proto/codec.h"
 #include "proto/printable.h"
 #include "proto/protocol.h"
@@ -128,12 +129,23 @@ Reply expect(proto::Message m) {
 }  // namespace
 
 proto::SubmitReply ServiceClient::submit(const proto::SubmitRequest& r) {
-  if (!r.idempotency_key.empty()) return expect<proto::SubmitReply>(request(r));
   // A retried submission (its reply lost with a coordinator that died) must not start a
   // second campaign: every attempt carries the same fresh key.
   proto::SubmitRequest keyed = r;
-  keyed.idempotency_key = new_idempotency_key();
-  return expect<proto::SubmitReply>(request(keyed));
+  if (keyed.idempotency_key.empty()) keyed.idempotency_key = new_idempotency_key();
+  // Too large for one message: the first part makes the campaign, the rest append to it in
+  // order; each part is retried on its own and a repeated one adds nothing.
+  auto messages = split_submission(keyed);
+  proto::SubmitReply total =
+      expect<proto::SubmitReply>(request(std::get<proto::SubmitRequest>(messages.front())));
+  for (std::size_t k = 1; k < messages.size(); ++k) {
+    auto& part = std::get<proto::SubmitPart>(messages[k]);
+    part.campaign = total.campaign;
+    const auto reply = expect<proto::SubmitReply>(request(part));
+    total.jobs += reply.jobs;
+    total.from_store += reply.from_store;
+  }
+  return total;
 }
 proto::StatusReply ServiceClient::status(std::int64_t campaign) {
   return expect<proto::StatusReply>(request(proto::StatusRequest{campaign}));

@@ -21,6 +21,8 @@ proto::StatusReply status_reply(std::int64_t campaign, const CampaignCounts& cou
   s.queued = counts.queued - running;
   s.cancelled = counts.cancelled;
   s.workers = workers;
+  s.parts = counts.parts;
+  s.parts_received = counts.parts_received;
   return s;
 }
 
@@ -83,8 +85,8 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
       // The codec allows `bounds` only with coefficient_sets, one per set.
       std::vector<std::optional<proto::Bound>> bounds = submit->bounds;
       if (submit->bound) bounds.assign(sets.size(), submit->bound);
-      created =
-          store.create_campaign(submit->case_content, sets, submit->idempotency_key, fault, bounds);
+      created = store.create_campaign(submit->case_content, sets, submit->idempotency_key, fault,
+                                      bounds, submit->parts);
     } catch (const InputError& e) {
       ++counters.refused;
       refusals.note(std::string("refused a submission: ") + proto::printable(e.what()));
@@ -93,6 +95,11 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
     if (created.repeated) {
       spdlog::info("coordinator: campaign {} submitted again (same idempotency key); nothing added",
                    created.campaign);
+    } else if (submit->parts > 1) {
+      spdlog::info(
+          "coordinator: campaign {} submitted: part 1 of {}, {} job(s), {} from the store, case {}",
+          created.campaign, submit->parts, created.jobs, created.from_store,
+          created.case_hash.substr(0, 12));
     } else {
       spdlog::info("coordinator: campaign {} submitted: {} job(s), {} from the store, case {}",
                    created.campaign, created.jobs, created.from_store,
@@ -101,6 +108,37 @@ std::optional<proto::Message> Broker::Impl::on_api_request(const std::string& cl
     for (auto& job : created.queued) {
       job.submitter = "client " + client;
       job.priority = submit->priority;
+      enqueue(std::move(job), false);
+    }
+    return proto::SubmitReply{created.campaign, created.jobs, created.from_store,
+                              created.case_hash};
+  }
+  if (auto* part = std::get_if<proto::SubmitPart>(&m)) {
+    CampaignCreated created;
+    try {
+      std::vector<std::optional<proto::Bound>> bounds = part->bounds;
+      if (part->bound) bounds.assign(part->coefficient_sets.size(), part->bound);
+      // Checked as the first part was: the case with this part's first set.
+      const auto check = [&](const nlohmann::json& case_content) {
+        evaluator->check(case_content, part->coefficient_sets.front());
+      };
+      created = store.append_part(part->campaign, part->idempotency_key, part->part,
+                                  part->coefficient_sets, bounds, check);
+    } catch (const InputError& e) {
+      ++counters.refused;
+      refusals.note(std::string("refused a submission part: ") + proto::printable(e.what()));
+      return proto::Error{std::string(proto::error_code::kInvalid), e.what()};
+    }
+    if (created.repeated) {
+      spdlog::info("coordinator: campaign {} part {} submitted again; nothing added",
+                   created.campaign, part->part + 1);
+    } else {
+      spdlog::info("coordinator: campaign {} part {}: {} job(s), {} from the store",
+                   created.campaign, part->part + 1, created.jobs, created.from_store);
+    }
+    for (auto& job : created.queued) {
+      job.submitter = "client " + client;
+      job.priority = part->priority;
       enqueue(std::move(job), false);
     }
     return proto::SubmitReply{created.campaign, created.jobs, created.from_store,

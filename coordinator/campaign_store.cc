@@ -30,7 +30,9 @@ using nlohmann::json;
 /// older coordinator would misread raises it, so that the older one refuses such a store
 /// instead of writing into it. Version 2: the hosted optimisations (table optimisations,
 /// coordinator/optimisation_store.h), which a version-1 coordinator would leave unrun.
-constexpr std::int64_t kSchemaVersion = 2;
+/// Version 3: submissions in parts (campaigns.parts, table submit_parts), whose missing parts
+/// a version-2 coordinator would not see, calling such a campaign complete.
+constexpr std::int64_t kSchemaVersion = 3;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -41,7 +43,8 @@ CREATE TABLE IF NOT EXISTS campaigns(
   id INTEGER PRIMARY KEY,
   case_hash TEXT NOT NULL REFERENCES cases(hash),
   model_version TEXT NOT NULL,
-  created_unix_s REAL NOT NULL);
+  created_unix_s REAL NOT NULL,
+  parts INTEGER NOT NULL DEFAULT 1);
 CREATE TABLE IF NOT EXISTS results(
   id INTEGER PRIMARY KEY,
   case_hash TEXT NOT NULL,
@@ -76,6 +79,13 @@ CREATE TABLE IF NOT EXISTS submit_keys(
   key TEXT PRIMARY KEY,
   campaign INTEGER NOT NULL REFERENCES campaigns(id),
   submission TEXT NOT NULL);
+-- Parts 1.. of a submission in parts (part 0 is the campaign's submit_keys row): what each
+-- carried, so that a repeated part is recognised and adds nothing.
+CREATE TABLE IF NOT EXISTS submit_parts(
+  campaign INTEGER NOT NULL REFERENCES campaigns(id),
+  part INTEGER NOT NULL,
+  submission TEXT NOT NULL,
+  PRIMARY KEY (campaign, part));
 )sql";
 
 /// Canonical text of a job's bound ('' for none): equal text means the same QF and equal bits
@@ -225,6 +235,44 @@ struct CampaignStore::Impl {
     newly_done.clear();
   }
 
+  /// One job per set of a campaign's submission (or part), with indices from `first_index`:
+  /// done at once from an earlier result where there is one, queued (and added to
+  /// `created.queued`) otherwise. Inside an open transaction.
+  void insert_jobs(CampaignCreated& created, std::int64_t first_index,
+                   const std::vector<std::vector<double>>& coefficient_sets,
+                   const std::vector<std::optional<proto::Bound>>& bounds,
+                   const std::vector<std::string>& bound_texts) {
+    Statement& queued = cached(
+        "INSERT INTO jobs(campaign, idx, case_hash, coefficients, state, bound) "
+        "VALUES (?1, ?2, ?3, ?4, 'queued', ?5)");
+    Statement& done = cached(
+        "INSERT INTO jobs(campaign, idx, case_hash, coefficients, state, result, "
+        "from_store, seq, bound) VALUES (?1, ?2, ?3, ?4, 'done', ?5, 1, ?6, ?7)");
+    for (std::size_t i = 0; i < coefficient_sets.size(); ++i) {
+      const std::string key = coefficients_key(coefficient_sets[i]);
+      const auto index = first_index + static_cast<std::int64_t>(i);
+      const std::string& bound_text = bound_texts[i];
+      if (const auto result = cached_result(created.case_hash, key, bound_text)) {
+        done.reset();
+        done.bind(1, created.campaign).bind(2, index).bind(3, created.case_hash).bind(4, key);
+        done.bind(5, *result).bind(6, last_seq + 1).bind(7, bound_text).run();
+        ++last_seq;
+        ++created.from_store;
+      } else {
+        queued.reset();
+        queued.bind(1, created.campaign).bind(2, index).bind(3, created.case_hash).bind(4, key);
+        queued.bind(5, bound_text).run();
+        QueuedJob job;
+        job.id = sqlite3_last_insert_rowid(db);
+        job.campaign = created.campaign;
+        job.case_hash = created.case_hash;
+        job.coefficients = coefficient_sets[i];
+        if (!bounds.empty()) job.bound = bounds[i];
+        created.queued.push_back(std::move(job));
+      }
+    }
+  }
+
   /// Prepared once (a submission asks once per coefficient set).
   /// A bounded result answers only a job with the same bound; every other reusable result
   /// (a full run, also of a bounded job whose bound was never passed) answers any job.
@@ -278,6 +326,11 @@ CampaignStore::CampaignStore(const std::filesystem::path& directory, std::string
       impl_->exec("ALTER TABLE jobs ADD COLUMN bound TEXT NOT NULL DEFAULT ''");
       impl_->exec("ALTER TABLE results ADD COLUMN bound TEXT NOT NULL DEFAULT ''");
     }
+    // Version 2 to 3: every campaign before it came in one part (submit_parts is in kSchema).
+    Statement parts(impl_->db, "SELECT 1 FROM pragma_table_info('campaigns') WHERE name = 'parts'");
+    if (!parts.step()) {
+      impl_->exec("ALTER TABLE campaigns ADD COLUMN parts INTEGER NOT NULL DEFAULT 1");
+    }
     // Version 1 to 2: the hosted optimisations' table. A store without a version, or of an
     // older one (a newer one was refused above), has the current layout now.
     impl_->exec(optimisations_schema());
@@ -317,7 +370,7 @@ std::string CampaignStore::dispatch_secret() {
 CampaignCreated CampaignStore::create_campaign(
     const nlohmann::json& case_content, const std::vector<std::vector<double>>& coefficient_sets,
     const std::string& idempotency_key, const std::function<void()>& before_commit,
-    const std::vector<std::optional<proto::Bound>>& bounds) {
+    const std::vector<std::optional<proto::Bound>>& bounds, std::int64_t parts) {
   if (!bounds.empty() && bounds.size() != coefficient_sets.size()) {
     throw std::invalid_argument("create_campaign: " + std::to_string(bounds.size()) +
                                 " bounds for " + std::to_string(coefficient_sets.size()) + " sets");
@@ -336,6 +389,7 @@ CampaignCreated CampaignStore::create_campaign(
   } else if (!uniform) {
     what["bounds"] = bound_texts;
   }
+  if (parts != 1) what["parts"] = parts;  // absent for one part: the key's meaning as before
   const std::string submission = idempotency_key.empty() ? std::string() : proto::case_hash(what);
   impl_->transaction([&] {
     sqlite3* db = impl_->db;
@@ -363,9 +417,10 @@ CampaignCreated CampaignStore::create_campaign(
         .bind(2, case_content.dump())
         .run();
     Statement campaign(db,
-                       "INSERT INTO campaigns(case_hash, model_version, created_unix_s) "
-                       "VALUES (?1, ?2, ?3)");
-    campaign.bind(1, created.case_hash).bind(2, impl_->model_version).bind(3, unix_now_s()).run();
+                       "INSERT INTO campaigns(case_hash, model_version, created_unix_s, parts) "
+                       "VALUES (?1, ?2, ?3, ?4)");
+    campaign.bind(1, created.case_hash).bind(2, impl_->model_version).bind(3, unix_now_s());
+    campaign.bind(4, parts).run();
     created.campaign = sqlite3_last_insert_rowid(db);
     if (!idempotency_key.empty()) {
       Statement(db, "INSERT INTO submit_keys(key, campaign, submission) VALUES (?1, ?2, ?3)")
@@ -374,35 +429,102 @@ CampaignCreated CampaignStore::create_campaign(
           .bind(3, submission)
           .run();
     }
-    Statement queued(db,
-                     "INSERT INTO jobs(campaign, idx, case_hash, coefficients, state, bound) "
-                     "VALUES (?1, ?2, ?3, ?4, 'queued', ?5)");
-    Statement done(db,
-                   "INSERT INTO jobs(campaign, idx, case_hash, coefficients, state, result, "
-                   "from_store, seq, bound) VALUES (?1, ?2, ?3, ?4, 'done', ?5, 1, ?6, ?7)");
-    for (std::size_t i = 0; i < coefficient_sets.size(); ++i) {
-      const std::string key = coefficients_key(coefficient_sets[i]);
-      const auto index = static_cast<std::int64_t>(i);
-      const std::string& bound_text = bound_texts[i];
-      if (const auto result = impl_->cached_result(created.case_hash, key, bound_text)) {
-        done.bind(1, created.campaign).bind(2, index).bind(3, created.case_hash).bind(4, key);
-        done.bind(5, *result).bind(6, impl_->last_seq + 1).bind(7, bound_text).run();
-        ++impl_->last_seq;
-        ++created.from_store;
-      } else {
-        queued.bind(1, created.campaign).bind(2, index).bind(3, created.case_hash).bind(4, key);
-        queued.bind(5, bound_text).run();
-        QueuedJob job;
-        job.id = sqlite3_last_insert_rowid(db);
-        job.campaign = created.campaign;
-        job.case_hash = created.case_hash;
-        job.coefficients = coefficient_sets[i];
-        if (!bounds.empty()) job.bound = bounds[i];
-        created.queued.push_back(std::move(job));
-      }
-    }
+    impl_->insert_jobs(created, 0, coefficient_sets, bounds, bound_texts);
     if (before_commit) before_commit();
   });
+  created.jobs = static_cast<std::int64_t>(coefficient_sets.size());
+  return created;
+}
+
+CampaignCreated CampaignStore::append_part(
+    std::int64_t campaign, const std::string& idempotency_key, std::int64_t part,
+    const std::vector<std::vector<double>>& coefficient_sets,
+    const std::vector<std::optional<proto::Bound>>& bounds,
+    const std::function<void(const nlohmann::json&)>& check) {
+  if (!bounds.empty() && bounds.size() != coefficient_sets.size()) {
+    throw std::invalid_argument("append_part: " + std::to_string(bounds.size()) + " bounds for " +
+                                std::to_string(coefficient_sets.size()) + " sets");
+  }
+  std::vector<std::string> bound_texts(coefficient_sets.size());
+  for (std::size_t i = 0; i < bounds.size(); ++i) bound_texts[i] = bound_key(bounds[i]);
+  CampaignCreated created;
+  created.campaign = campaign;
+  const std::string name = "campaign " + std::to_string(campaign);
+  impl_->transaction([&] {
+    sqlite3* db = impl_->db;
+    // The key proves the sender made the campaign: nobody else appends to it.
+    Statement owner(db,
+                    "SELECT c.case_hash, c.parts FROM submit_keys k JOIN campaigns c "
+                    "ON c.id = k.campaign WHERE k.key = ?1 AND k.campaign = ?2");
+    owner.bind(1, idempotency_key).bind(2, campaign);
+    if (!owner.step()) {
+      throw InputError("idempotency_key",
+                       "'" + idempotency_key + "' is not the key of " + name + "'s submission");
+    }
+    created.case_hash = owner.text(0);
+    const std::int64_t parts = owner.integer(1);
+    if (part >= parts) {
+      throw InputError("part", std::to_string(part) + " is not a part of " + name +
+                                   ", submitted in " + std::to_string(parts) +
+                                   " part(s) (parts 1.." + std::to_string(parts - 1) +
+                                   " follow the first)");
+    }
+    json what{{"case", created.case_hash}, {"part", part}, {"sets", coefficient_sets}};
+    if (!bounds.empty()) what["bounds"] = bound_texts;
+    const std::string submission = proto::case_hash(what);
+    Statement earlier(db, "SELECT submission FROM submit_parts WHERE campaign = ?1 AND part = ?2");
+    earlier.bind(1, campaign).bind(2, part);
+    if (earlier.step()) {
+      if (earlier.text(0) != submission) {
+        throw InputError("part", "part " + std::to_string(part) + " of " + name +
+                                     " was given before with other sets");
+      }
+      created.repeated = true;
+      return;
+    }
+    Statement received(db, "SELECT COUNT(*) FROM submit_parts WHERE campaign = ?1");
+    received.bind(1, campaign);
+    received.step();
+    const std::int64_t next = 1 + received.integer(0);
+    if (part != next) {
+      throw InputError("part", "part " + std::to_string(part) + " of " + name +
+                                   " comes before part " + std::to_string(next) +
+                                   ", which has not arrived (parts are sent in order)");
+    }
+    Statement jobs(db,
+                   "SELECT COUNT(*), (SELECT coefficients FROM jobs WHERE campaign = ?1 "
+                   "ORDER BY idx LIMIT 1) FROM jobs WHERE campaign = ?1");
+    jobs.bind(1, campaign);
+    jobs.step();
+    const std::int64_t first_index = jobs.integer(0);
+    const std::size_t width = coefficients_from_key(jobs.text(1)).size();
+    if (coefficient_sets.front().size() != width) {
+      throw InputError("coefficient_sets[0]",
+                       "has " + std::to_string(coefficient_sets.front().size()) +
+                           " coefficients, the first part's sets have " + std::to_string(width));
+    }
+    const auto total = static_cast<std::size_t>(first_index) + coefficient_sets.size();
+    if (total > proto::kMaxJobsPerCampaign) {
+      throw InputError("coefficient_sets",
+                       name + " would hold " + std::to_string(total) + " sets, at most " +
+                           std::to_string(proto::kMaxJobsPerCampaign) + " allowed");
+    }
+    if (check) {
+      Statement content(db, "SELECT content FROM cases WHERE hash = ?1");
+      content.bind(1, created.case_hash);
+      content.step();
+      check(json::parse(content.text(0)));
+    }
+    Statement(db, "INSERT INTO submit_parts(campaign, part, submission) VALUES (?1, ?2, ?3)")
+        .bind(1, campaign)
+        .bind(2, part)
+        .bind(3, submission)
+        .run();
+    impl_->insert_jobs(created, first_index, coefficient_sets, bounds, bound_texts);
+  });
+  // Its counts and completeness changed; a results request held for it may be answered.
+  impl_->counts.erase(campaign);
+  impl_->changed.insert(campaign);
   created.jobs = static_cast<std::int64_t>(coefficient_sets.size());
   return created;
 }
@@ -548,6 +670,13 @@ std::optional<CampaignCounts> CampaignStore::count_jobs(std::int64_t campaign) {
   exists.bind(1, campaign);
   if (!exists.step()) return std::nullopt;
   CampaignCounts s;
+  Statement parts(impl_->db,
+                  "SELECT parts, 1 + (SELECT COUNT(*) FROM submit_parts WHERE campaign = ?1) "
+                  "FROM campaigns WHERE id = ?1");
+  parts.bind(1, campaign);
+  parts.step();
+  s.parts = parts.integer(0);
+  s.parts_received = parts.integer(1);
   Statement q(impl_->db, "SELECT state, COUNT(*) FROM jobs WHERE campaign = ?1 GROUP BY state");
   q.bind(1, campaign);
   while (q.step()) {
@@ -585,8 +714,10 @@ std::optional<ResultsPage> CampaignStore::results(std::int64_t campaign, std::in
     page.next_seq = r.seq;
     page.results.push_back(std::move(r));
   }
-  // Complete only when nothing is left to run and this page holds the last results.
-  page.complete = s->queued == 0 && page.results.size() < proto::kMaxResultsPerReply;
+  // Complete only when every part is in, nothing is left to run and this page holds the last
+  // results.
+  page.complete = s->parts_received == s->parts && s->queued == 0 &&
+                  page.results.size() < proto::kMaxResultsPerReply;
   return page;
 }
 

@@ -54,6 +54,9 @@ struct CampaignCounts {
   std::int64_t done = 0;
   std::int64_t queued = 0;
   std::int64_t cancelled = 0;
+  /// A submission in parts: how many, and how many are in (1 and 1 for one message).
+  std::int64_t parts = 1;
+  std::int64_t parts_received = 1;
 };
 
 /// One completed job of a campaign, as stored.
@@ -110,12 +113,28 @@ class CampaignStore {
   /// nothing; given with another case or number of sets, it is an InputError.
   /// `before_commit` (fault injection for tests) runs inside the transaction, after every
   /// row is written and before COMMIT. `bounds` is empty (no job bounded) or holds one entry
-  /// per set: that job's bound, nullopt for a job evaluated in full.
+  /// per set: that job's bound, nullopt for a job evaluated in full. `parts` > 1: this is
+  /// the first of that many parts (the key is then required); the campaign is incomplete
+  /// until append_part() has stored parts 1..parts-1.
   CampaignCreated create_campaign(const nlohmann::json& case_content,
                                   const std::vector<std::vector<double>>& coefficient_sets,
                                   const std::string& idempotency_key = "",
                                   const std::function<void()>& before_commit = {},
-                                  const std::vector<std::optional<proto::Bound>>& bounds = {});
+                                  const std::vector<std::optional<proto::Bound>>& bounds = {},
+                                  std::int64_t parts = 1);
+
+  /// Appends part `part` of a submission in parts to `campaign`, its jobs' indices after
+  /// those of the parts before it, in one transaction. `idempotency_key` must be the
+  /// campaign's own. The same part again with the same sets returns `repeated` and adds
+  /// nothing; with other sets, out of order (part k before part k-1), beyond the campaign's
+  /// parts, with another number of coefficients or past kMaxJobsPerCampaign sets in all it is
+  /// an InputError naming the field. `check` (may be empty) is given the campaign's case and
+  /// may throw an InputError to refuse the part.
+  CampaignCreated append_part(std::int64_t campaign, const std::string& idempotency_key,
+                              std::int64_t part,
+                              const std::vector<std::vector<double>>& coefficient_sets,
+                              const std::vector<std::optional<proto::Bound>>& bounds = {},
+                              const std::function<void(const nlohmann::json&)>& check = {});
 
   /// Content of a stored case; nullopt when the hash is unknown.
   std::optional<nlohmann::json> case_content(const std::string& case_hash);

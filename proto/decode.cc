@@ -178,6 +178,54 @@ Message read_error(JsonReader& r) {
   return m;
 }
 
+/// A submission's coefficient sets: 1..kMaxJobsPerCampaign sets of equal length.
+std::vector<std::vector<double>> read_sets(JsonReader& r) {
+  std::vector<std::vector<double>> out;
+  const auto& sets = r.value("coefficient_sets");
+  const std::string field = r.field("coefficient_sets");
+  if (!sets.is_array() || sets.empty() || sets.size() > kMaxJobsPerCampaign) {
+    throw InputError(field, "must be an array of 1.." + std::to_string(kMaxJobsPerCampaign) +
+                                " coefficient sets");
+  }
+  out.reserve(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    out.push_back(read_coefficients(sets[i], field + "[" + std::to_string(i) + "]"));
+    if (out.back().size() != out.front().size()) {
+      throw InputError(field + "[" + std::to_string(i) + "]",
+                       "has " + std::to_string(out.back().size()) +
+                           " coefficients, the first set has " +
+                           std::to_string(out.front().size()));
+    }
+  }
+  return out;
+}
+
+/// "bounds": one bound (or null) per set, never with "bound" or a sweep.
+std::vector<std::optional<Bound>> read_bounds(JsonReader& r, bool has_bound, bool has_sweep,
+                                              std::size_t sets) {
+  std::vector<std::optional<Bound>> out;
+  const std::string field = r.field("bounds");
+  if (has_bound) throw InputError(field, "give at most one of 'bound' and 'bounds'");
+  if (has_sweep) throw InputError(field, "is for 'coefficient_sets', not a 'sweep'");
+  const auto& list = r.value("bounds");
+  if (!list.is_array() || list.size() != sets) {
+    throw InputError(field, "must be an array of one bound (or null) per coefficient set (" +
+                                std::to_string(sets) + ")");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string name = field + "[" + std::to_string(i) + "]";
+    if (list[i].is_null()) {
+      out.emplace_back();
+    } else if (list[i].is_object()) {
+      out.push_back(read_bound(JsonReader(list[i], name)));
+    } else {
+      throw InputError(name,
+                       std::string("must be a bound object or null, got ") + list[i].type_name());
+    }
+  }
+  return out;
+}
+
 Message read_submit(JsonReader& r) {
   SubmitRequest m;
   m.case_content = r.value("case");
@@ -196,43 +244,37 @@ Message read_submit(JsonReader& r) {
   if (has_sweep) {
     m.sweep = read_sweep(r.value("sweep"), r.field("sweep"));
   } else {
-    const auto& sets = r.value("coefficient_sets");
-    const std::string field = r.field("coefficient_sets");
-    if (!sets.is_array() || sets.empty() || sets.size() > kMaxJobsPerCampaign) {
-      throw InputError(field, "must be an array of 1.." + std::to_string(kMaxJobsPerCampaign) +
-                                  " coefficient sets");
-    }
-    for (std::size_t i = 0; i < sets.size(); ++i) {
-      m.coefficient_sets.push_back(
-          read_coefficients(sets[i], field + "[" + std::to_string(i) + "]"));
-      if (m.coefficient_sets.back().size() != m.coefficient_sets.front().size()) {
-        throw InputError(field + "[" + std::to_string(i) + "]",
-                         "has " + std::to_string(m.coefficient_sets.back().size()) +
-                             " coefficients, the first set has " +
-                             std::to_string(m.coefficient_sets.front().size()));
-      }
-    }
+    m.coefficient_sets = read_sets(r);
   }
   if (r.has("bounds")) {
-    const std::string field = r.field("bounds");
-    if (m.bound) throw InputError(field, "give at most one of 'bound' and 'bounds'");
-    if (has_sweep) throw InputError(field, "is for 'coefficient_sets', not a 'sweep'");
-    const auto& list = r.value("bounds");
-    if (!list.is_array() || list.size() != m.coefficient_sets.size()) {
-      throw InputError(field, "must be an array of one bound (or null) per coefficient set (" +
-                                  std::to_string(m.coefficient_sets.size()) + ")");
+    m.bounds = read_bounds(r, m.bound.has_value(), has_sweep, m.coefficient_sets.size());
+  }
+  if (r.has("parts")) {
+    m.parts = read_integer(r, "parts", 1, kMaxSubmitParts);
+    if (m.parts > 1 && has_sweep) {
+      throw InputError(r.field("parts"), "is for 'coefficient_sets', not a 'sweep'");
     }
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string name = field + "[" + std::to_string(i) + "]";
-      if (list[i].is_null()) {
-        m.bounds.emplace_back();
-      } else if (list[i].is_object()) {
-        m.bounds.push_back(read_bound(JsonReader(list[i], name)));
-      } else {
-        throw InputError(name,
-                         std::string("must be a bound object or null, got ") + list[i].type_name());
-      }
+    if (m.parts > 1 && m.idempotency_key.empty()) {
+      throw InputError(r.field("parts"),
+                       "a submission in parts needs an 'idempotency_key' (it names the campaign "
+                       "to its parts)");
     }
+  }
+  return m;
+}
+
+Message read_submit_part(JsonReader& r) {
+  SubmitPart m;
+  m.campaign = read_integer(r, "campaign", 1, kMaxCount);
+  m.idempotency_key = read_id(r, "idempotency_key");
+  m.part = read_integer(r, "part", 1, kMaxSubmitParts - 1);
+  if (r.has("priority")) {
+    m.priority = static_cast<int>(read_integer(r, "priority", -kMaxPriority, kMaxPriority));
+  }
+  if (r.has("bound")) m.bound = read_bound(r.object("bound"));
+  m.coefficient_sets = read_sets(r);
+  if (r.has("bounds")) {
+    m.bounds = read_bounds(r, m.bound.has_value(), false, m.coefficient_sets.size());
   }
   return m;
 }
@@ -277,6 +319,10 @@ Message read_status_reply(JsonReader& r) {
   m.queue_wait_p50_us = read_integer(r, "queue_wait_p50_us", 0, kMaxCount);
   m.queue_wait_p99_us = read_integer(r, "queue_wait_p99_us", 0, kMaxCount);
   if (r.has("held_requests")) m.held_requests = read_integer(r, "held_requests", 0, kMaxCount);
+  if (r.has("parts")) {
+    m.parts = read_integer(r, "parts", 1, kMaxSubmitParts);
+    m.parts_received = read_integer(r, "parts_received", 1, m.parts);
+  }
   return m;
 }
 
@@ -385,6 +431,7 @@ Message read_body(std::string_view type, JsonReader& r) {
       {type::kHeartbeat, read_heartbeat},
       {type::kError, read_error},
       {type::kSubmit, read_submit},
+      {type::kSubmitPart, read_submit_part},
       {type::kSubmitReply, read_submit_reply},
       {type::kStatus, read_status},
       {type::kCancel, read_cancel},

@@ -58,21 +58,35 @@ json body(const Heartbeat& m) {
   return j;
 }
 json body(const Error& m) { return {{"code", m.code}, {"message", m.message}}; }
+void add_bounds(json& j, const std::optional<Bound>& bound,
+                const std::vector<std::optional<Bound>>& bounds) {
+  if (bound) j["bound"] = bound_json(*bound);
+  if (!bounds.empty()) {
+    json list = json::array();
+    for (const auto& b : bounds) list.push_back(b ? bound_json(*b) : json(nullptr));
+    j["bounds"] = list;
+  }
+}
 json body(const SubmitRequest& m) {
   json j = {{"case", m.case_content}};
   if (!m.idempotency_key.empty()) j["idempotency_key"] = m.idempotency_key;
   if (m.priority != 0) j["priority"] = m.priority;
-  if (m.bound) j["bound"] = bound_json(*m.bound);
-  if (!m.bounds.empty()) {
-    json list = json::array();
-    for (const auto& b : m.bounds) list.push_back(b ? bound_json(*b) : json(nullptr));
-    j["bounds"] = list;
-  }
+  if (m.parts != 1) j["parts"] = m.parts;
+  add_bounds(j, m.bound, m.bounds);
   if (!m.sweep.empty()) {
     j["sweep"] = sweep_json(m.sweep);
   } else {
     j["coefficient_sets"] = m.coefficient_sets;
   }
+  return j;
+}
+json body(const SubmitPart& m) {
+  json j = {{"campaign", m.campaign},
+            {"idempotency_key", m.idempotency_key},
+            {"part", m.part},
+            {"coefficient_sets", m.coefficient_sets}};
+  if (m.priority != 0) j["priority"] = m.priority;
+  add_bounds(j, m.bound, m.bounds);
   return j;
 }
 json body(const SubmitReply& m) {
@@ -83,26 +97,33 @@ json body(const SubmitReply& m) {
 }
 json body(const StatusRequest& m) { return {{"campaign", m.campaign}}; }
 json body(const StatusReply& m) {
-  return {{"campaign", m.campaign},
-          {"total", m.total},
-          {"done", m.done},
-          {"queued", m.queued},
-          {"running", m.running},
-          {"cancelled", m.cancelled},
-          {"workers", m.workers},
-          {"refused", m.refused},
-          {"dropped_results", m.dropped_results},
-          {"dropped_claims", m.dropped_claims},
-          {"dropped_sends", m.dropped_sends},
-          {"expired_jobs", m.expired_jobs},
-          {"dispatched", m.dispatched},
-          {"commits", m.commits},
-          {"committed", m.committed},
-          {"dispatch_p50_us", m.dispatch_p50_us},
-          {"dispatch_p99_us", m.dispatch_p99_us},
-          {"queue_wait_p50_us", m.queue_wait_p50_us},
-          {"queue_wait_p99_us", m.queue_wait_p99_us},
-          {"held_requests", m.held_requests}};
+  json j = {{"campaign", m.campaign},
+            {"total", m.total},
+            {"done", m.done},
+            {"queued", m.queued},
+            {"running", m.running},
+            {"cancelled", m.cancelled},
+            {"workers", m.workers},
+            {"refused", m.refused},
+            {"dropped_results", m.dropped_results},
+            {"dropped_claims", m.dropped_claims},
+            {"dropped_sends", m.dropped_sends},
+            {"expired_jobs", m.expired_jobs},
+            {"dispatched", m.dispatched},
+            {"commits", m.commits},
+            {"committed", m.committed},
+            {"dispatch_p50_us", m.dispatch_p50_us},
+            {"dispatch_p99_us", m.dispatch_p99_us},
+            {"queue_wait_p50_us", m.queue_wait_p50_us},
+            {"queue_wait_p99_us", m.queue_wait_p99_us},
+            {"held_requests", m.held_requests}};
+  // Only for a split submission: a reader of protocol 1 before parts existed refuses keys it
+  // does not know, and every campaign it could ask about has one part.
+  if (m.parts != 1) {
+    j["parts"] = m.parts;
+    j["parts_received"] = m.parts_received;
+  }
+  return j;
 }
 json body(const ResultsRequest& m) {
   json j = {{"campaign", m.campaign}, {"after_seq", m.after_seq}};
@@ -170,6 +191,7 @@ constexpr std::string_view name_of() {
   if constexpr (std::is_same_v<T, Heartbeat>) return type::kHeartbeat;
   if constexpr (std::is_same_v<T, Error>) return type::kError;
   if constexpr (std::is_same_v<T, SubmitRequest>) return type::kSubmit;
+  if constexpr (std::is_same_v<T, SubmitPart>) return type::kSubmitPart;
   if constexpr (std::is_same_v<T, SubmitReply>) return type::kSubmitReply;
   if constexpr (std::is_same_v<T, StatusRequest>) return type::kStatus;
   if constexpr (std::is_same_v<T, StatusReply>) return type::kStatusReply;

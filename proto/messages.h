@@ -115,6 +115,23 @@ struct SubmitRequest {
   /// When non-empty, set i's own bound (nullopt: evaluated in full): one entry per coefficient
   /// set, never with `bound` or `sweep` (the codec refuses those).
   std::vector<std::optional<Bound>> bounds;
+  /// 1: the whole submission. 2..kMaxSubmitParts: the first message of a submission too large
+  /// for one (docs/protocol.md, "Large submissions"); parts 1..parts-1 follow as SubmitPart,
+  /// in order. Needs an idempotency key (it names the campaign to the parts).
+  std::int64_t parts = 1;
+};
+
+/// Client → coordinator: part `part` (1..parts-1) of a split submission, appending its sets to
+/// the campaign the first part created, after those of part `part - 1`. Repeated (a retry),
+/// it adds nothing; part k is accepted only once part k-1 is in.
+struct SubmitPart {
+  std::int64_t campaign = 0;
+  std::string idempotency_key;  ///< the first part's key, required
+  std::int64_t part = 1;
+  std::vector<std::vector<double>> coefficient_sets;
+  int priority = 0;
+  std::optional<Bound> bound;
+  std::vector<std::optional<Bound>> bounds;
 };
 
 struct SubmitReply {
@@ -153,6 +170,10 @@ struct StatusReply {
   std::int64_t queue_wait_p50_us = 0;
   std::int64_t queue_wait_p99_us = 0;
   std::int64_t held_requests = 0;  ///< results requests held open now (long poll)
+  // A split submission (campaigns only): its parts, and how many have arrived. While
+  // parts_received < parts the campaign is incomplete and `total` counts the arrived sets.
+  std::int64_t parts = 1;
+  std::int64_t parts_received = 1;
 };
 
 /// Results completed after the completion sequence number `after_seq` (0: all).
@@ -286,9 +307,9 @@ struct OptimisationCancelReply {
 };
 
 using Message =
-    std::variant<Job, Result, Ready, Heartbeat, Error, SubmitRequest, SubmitReply, StatusRequest,
-                 StatusReply, ResultsRequest, ResultsReply, CancelRequest, CancelReply,
-                 ProgressReport, ProgressReply, OptimiseSubmit, OptimiseSubmitReply,
+    std::variant<Job, Result, Ready, Heartbeat, Error, SubmitRequest, SubmitPart, SubmitReply,
+                 StatusRequest, StatusReply, ResultsRequest, ResultsReply, CancelRequest,
+                 CancelReply, ProgressReport, ProgressReply, OptimiseSubmit, OptimiseSubmitReply,
                  OptimisationStatusRequest, OptimisationStatusReply, OptimisationCancelRequest,
                  OptimisationCancelReply>;
 

@@ -3,6 +3,7 @@
 // client reads them from here, docs/protocol.md describes them.
 
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 
 namespace tcopt::proto {
@@ -39,6 +40,8 @@ inline constexpr double kMaxResultsWaitS = 10.0;
 /// Points in one progress report, and samples of its best shape.
 inline constexpr std::size_t kMaxProgressPoints = 1000;
 inline constexpr std::size_t kMaxShapeSamples = 1000;
+/// Messages one submission may be split into (SubmitRequest::parts).
+inline constexpr std::int64_t kMaxSubmitParts = 1000;
 /// A submission's priority lies in [-kMaxPriority, kMaxPriority] (default 0).
 inline constexpr int kMaxPriority = 1000;
 /// A hosted optimisation's name (optimise_submit "name"): at most this many characters of
@@ -53,6 +56,7 @@ inline constexpr std::string_view kReady = "ready";
 inline constexpr std::string_view kHeartbeat = "heartbeat";
 inline constexpr std::string_view kError = "error";
 inline constexpr std::string_view kSubmit = "submit";
+inline constexpr std::string_view kSubmitPart = "submit_part";
 inline constexpr std::string_view kSubmitReply = "submit_reply";
 inline constexpr std::string_view kStatus = "status";
 inline constexpr std::string_view kStatusReply = "status_reply";

@@ -76,6 +76,12 @@ add_test(NAME python_client_hosted_optimisations
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/hosted_optimisation_test.py
           $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})
 set_tests_properties(python_client_hosted_optimisations PROPERTIES LABELS service TIMEOUT 120)
+# Its submission in parts: the split, 30,000 sets as one campaign, a repeated part, a missing
+# last part (docs/protocol.md, "Large submissions").
+add_test(NAME python_client_large_submission
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/large_submission_test.py
+          $<TARGET_FILE:tcopt> ${TCOPT_SOURCE_DIR})
+set_tests_properties(python_client_large_submission PROPERTIES LABELS service TIMEOUT 300)
 
 # The alignment files (issue 30, docs/alignment-export.md): `tcopt curve` and `tcopt optimise`
 # write them for the seed's route and the routes of tests/data/alignment/ (fixture

@@ -84,7 +84,7 @@ std::string open_error(const std::filesystem::path& dir) {
 TEST(CampaignStoreSchema, NewStoreIsWrittenWithTheCurrentVersion) {
   const auto dir = test_support::fresh_dir("store_schema_new");
   { CampaignStore store(dir, "m1"); }
-  EXPECT_EQ(schema_version(dir), "2");
+  EXPECT_EQ(schema_version(dir), "3");
 }
 
 TEST(CampaignStoreSchema, StoreOfANewerVersionIsRefusedUntouched) {
@@ -102,7 +102,7 @@ TEST(CampaignStoreSchema, StoreOfANewerVersionIsRefusedUntouched) {
   const std::string path = (dir / "campaign.sqlite").string();
   EXPECT_EQ(open_error(dir), "campaign store " + path +
                                  " has schema version 999, newer than this tcopt supports "
-                                 "(schema version 2): open it with the tcopt that wrote it, or "
+                                 "(schema version 3): open it with the tcopt that wrote it, or "
                                  "a newer one");
   // Nothing was written: not the version, not the jobs.
   EXPECT_EQ(schema_version(dir), "999");
@@ -141,7 +141,7 @@ TEST(CampaignStoreSchema, CoordinatorOnANewerStoreExitsNonZeroWithTheReason) {
   EXPECT_THAT(output.str(),
               testing::HasSubstr("campaign store " + (store_dir / "campaign.sqlite").string() +
                                  " has schema version 999, newer than this tcopt "
-                                 "supports (schema version 2)"));
+                                 "supports (schema version 3)"));
 }
 
 TEST(CampaignStoreSchema, StoreWithoutAVersionIsGivenTheCurrentOne) {
@@ -152,7 +152,7 @@ TEST(CampaignStoreSchema, StoreWithoutAVersionIsGivenTheCurrentOne) {
     CampaignStore store(dir, "m1");
     EXPECT_EQ(store.results(1, 0)->results.size(), 2u);
   }
-  EXPECT_EQ(schema_version(dir), "2");
+  EXPECT_EQ(schema_version(dir), "3");
 }
 
 // tests/data/campaign-store-before-bounds.sql: the layout before the column 'bound'.
@@ -215,7 +215,7 @@ TEST(CampaignStoreSchema, StoreInTheLayoutBeforeBoundsIsMigratedAndReadsBack) {
   EXPECT_TRUE(has_bound_column(dir, "jobs"));
   EXPECT_TRUE(has_bound_column(dir, "results"));
   EXPECT_TRUE(has_table(dir, "optimisations")) << "and version 1 to 2, in the same opening";
-  EXPECT_EQ(schema_version(dir), "2");
+  EXPECT_EQ(schema_version(dir), "3");
   EXPECT_EQ(store_rows<std::string>(dir, "SELECT bound FROM jobs WHERE campaign = 1"),
             (Text{{""}, {""}, {""}}));
   // Opened again, migrated already: the same results.
@@ -244,7 +244,39 @@ TEST(CampaignStoreSchema, StoreOfVersionOneGainsTheOptimisationsTable) {
     EXPECT_EQ(optimisations.create("q", kCase, 10, "QF7", "").id, 1);
   }
   EXPECT_TRUE(has_table(dir, "optimisations"));
-  EXPECT_EQ(schema_version(dir), "2");
+  EXPECT_EQ(schema_version(dir), "3");
+}
+
+// Schema version 2 to 3: submissions in parts. A version-2 store (campaigns without the
+// column 'parts', no table submit_parts) is migrated in the opening transaction; its campaigns
+// are of one part each, complete as before; a campaign in parts can then be made in it.
+TEST(CampaignStoreSchema, StoreOfVersionTwoGainsTheSubmissionParts) {
+  const auto dir = test_support::fresh_dir("store_schema_version_two");
+  std::int64_t campaign = 0;
+  {
+    CampaignStore store(dir, "m1");
+    campaign = store.create_campaign(kCase, {{1.0}, {2.0}}).campaign;
+    EXPECT_EQ(store.complete_job(1, proto::Outcome{}, "w1", 0.1).size(), 1u);
+    EXPECT_EQ(store.complete_job(2, proto::Outcome{}, "w1", 0.1).size(), 1u);
+  }
+  // As a version-2 coordinator left it (SQLite >= 3.35 drops a column).
+  exec_sql(dir,
+           "DROP TABLE submit_parts; ALTER TABLE campaigns DROP COLUMN parts; "
+           "UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  ASSERT_FALSE(has_table(dir, "submit_parts"));
+  {
+    CampaignStore store(dir, "m1");
+    const auto counts = store.status(campaign);
+    EXPECT_EQ(counts->parts, 1);
+    EXPECT_EQ(counts->parts_received, 1);
+    EXPECT_TRUE(store.results(campaign, 0)->complete);
+    const auto split = store.create_campaign(kCase, {{3.0}}, "k-split", {}, {}, 2);
+    EXPECT_FALSE(store.results(split.campaign, 0)->complete) << "its part 1 is missing";
+    EXPECT_EQ(store.append_part(split.campaign, "k-split", 1, {{4.0}}).jobs, 1);
+    EXPECT_EQ(store.status(split.campaign)->parts_received, 2);
+  }
+  EXPECT_TRUE(has_table(dir, "submit_parts"));
+  EXPECT_EQ(schema_version(dir), "3");
 }
 
 // What a coordinator's restart and a client's cancel rely on (coordinator/optimisation_store.h).

@@ -20,6 +20,56 @@ import zmq
 from .hosted import ENDED_STATES, read_outputs, require_self_contained
 
 PROTOCOL_VERSION = 1
+MAX_MESSAGE_BYTES = 1 << 20  # proto::kMaxMessageBytes
+MAX_SUBMIT_PARTS = 1000      # proto::kMaxSubmitParts
+_HEADROOM_BYTES = 256        # the part's numbers and a few separators beyond what is measured
+
+
+def _encode(message):
+    return json.dumps(dict(message, protocol=PROTOCOL_VERSION))
+
+
+def split_submission(message, max_bytes=MAX_MESSAGE_BYTES):
+    """The messages of a submit (a dict with "coefficient_sets" and an "idempotency_key"):
+    [message] when it fits in `max_bytes`, otherwise a first submit with "parts": N and
+    N - 1 submit_part messages without their "campaign" (filled in from the first reply),
+    each within `max_bytes`, the sets in their order (docs/protocol.md, "Large submissions")."""
+    if "coefficient_sets" not in message or len(_encode(message)) <= max_bytes:
+        return [message]
+    sets = message["coefficient_sets"]
+    bounds = message.get("bounds")
+    first = {k: v for k, v in message.items() if k not in ("coefficient_sets", "bounds")}
+    part = {"type": "submit_part", "idempotency_key": message["idempotency_key"]}
+    for k in ("priority", "bound"):
+        if k in message:
+            part[k] = message[k]
+    first_fixed = len(_encode(first)) + _HEADROOM_BYTES
+    part_fixed = len(_encode(part)) + _HEADROOM_BYTES
+    ranges, begin, used = [], 0, first_fixed
+    for i, s in enumerate(sets):
+        n = len(json.dumps(s)) + 2
+        if bounds is not None:
+            n += len(json.dumps(bounds[i])) + 2
+        fixed = part_fixed if ranges else first_fixed
+        if fixed + n > max_bytes:
+            raise ValueError(f"coefficient_sets[{i}]: with the case it does not fit in one "
+                             f"message of at most {max_bytes} bytes")
+        if used + n > max_bytes:
+            ranges.append((begin, i))
+            begin, used = i, part_fixed
+        used += n
+    ranges.append((begin, len(sets)))
+    if len(ranges) > MAX_SUBMIT_PARTS:
+        raise ValueError(f"coefficient_sets: the submission needs {len(ranges)} messages, "
+                         f"at most {MAX_SUBMIT_PARTS} allowed")
+    messages = []
+    for k, (b, e) in enumerate(ranges):
+        m = dict(first, parts=len(ranges)) if k == 0 else dict(part, part=k)
+        m["coefficient_sets"] = sets[b:e]
+        if bounds is not None:
+            m["bounds"] = bounds[b:e]
+        messages.append(m)
+    return messages
 
 
 def _new_key():
@@ -92,7 +142,7 @@ class Client:
         """Sends one message (a dict without 'protocol') and returns the reply dict.
         `held_s`: how long the coordinator may hold the reply on purpose (a results request's
         wait_s), added to each attempt's wait and to the timeout."""
-        text = json.dumps(dict(message, protocol=PROTOCOL_VERSION))
+        text = _encode(message)
         deadline = time.monotonic() + self._timeout_s + held_s
         wait_s, pause_s, attempts = 1.0 + held_s, 0.1, 0
         while True:
@@ -110,10 +160,19 @@ class Client:
             raise ServiceError(reply["code"], reply["message"])
         return reply
 
-    def submit(self, case, coefficient_sets):
-        """Submits a case (dict) with a list of coefficient sets; returns the submit reply."""
-        return self.request({"type": "submit", "case": case, "idempotency_key": _new_key(),
-                             "coefficient_sets": [list(map(float, s)) for s in coefficient_sets]})
+    def submit(self, case, coefficient_sets, max_bytes=MAX_MESSAGE_BYTES):
+        """Submits a case (dict) with a list of coefficient sets; returns the submit reply.
+        A submission larger than one message is sent in parts as one campaign; the reply then
+        counts the jobs and from_store of all parts."""
+        message = {"type": "submit", "case": case, "idempotency_key": _new_key(),
+                   "coefficient_sets": [list(map(float, s)) for s in coefficient_sets]}
+        messages = split_submission(message, max_bytes)
+        reply = self.request(messages[0])
+        for part in messages[1:]:
+            part_reply = self.request(dict(part, campaign=reply["campaign"]))
+            reply["jobs"] += part_reply["jobs"]
+            reply["from_store"] += part_reply["from_store"]
+        return reply
 
     def submit_sweep(self, case, axes):
         """Submits a grid: one axis per coefficient, a number or (from, to, count)."""

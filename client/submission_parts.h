@@ -1,0 +1,24 @@
+#pragma once
+// A submission too large for one message (proto::kMaxMessageBytes) split into the messages of
+// a submission in parts (docs/protocol.md, "Large submissions"): the first a SubmitRequest
+// with `parts`, the rest SubmitParts, each under the limit, the sets in their order.
+
+#include <cstddef>
+#include <variant>
+#include <vector>
+
+#include "proto/messages.h"
+#include "proto/protocol.h"
+
+namespace tcopt::coordinator {
+
+/// The messages that carry `request`: the request itself when it encodes within `max_bytes`
+/// (or is a sweep, which is never split), otherwise a first SubmitRequest (parts = N) and
+/// SubmitParts 1..N-1 whose `campaign` the caller fills in from the first reply. Each encodes
+/// within `max_bytes`. Precondition: `request` has an idempotency key. Throws
+/// std::invalid_argument when one set (with the case) cannot fit, or more than
+/// proto::kMaxSubmitParts messages would be needed.
+std::vector<std::variant<proto::SubmitRequest, proto::SubmitPart>> split_submission(
+    const proto::SubmitRequest& request, std::size_t max_bytes = proto::kMaxMessageBytes);
+
+}  // namespace tcopt::coordinator
