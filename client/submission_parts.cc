@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/util/input_error.h"
 #include "proto/codec.h"
 
 namespace tcopt::coordinator {
@@ -39,6 +40,12 @@ std::vector<std::variant<proto::SubmitRequest, proto::SubmitPart>> split_submiss
   if (request.idempotency_key.empty()) {
     throw std::invalid_argument("split_submission: a submission in parts needs a key");
   }
+  // Refused here, not after the first parts made a campaign that could never be complete.
+  if (request.coefficient_sets.size() > proto::kMaxJobsPerCampaign) {
+    throw InputError("coefficient_sets",
+                     std::to_string(request.coefficient_sets.size()) + " sets, at most " +
+                         std::to_string(proto::kMaxJobsPerCampaign) + " allowed in one campaign");
+  }
   // The fixed part of each message, measured with no sets: the first carries the case.
   proto::SubmitRequest empty_first = request;
   empty_first.coefficient_sets.clear();
@@ -57,9 +64,10 @@ std::vector<std::variant<proto::SubmitRequest, proto::SubmitPart>> split_submiss
     const std::size_t n = set_bytes(request, i);
     const std::size_t fixed = ranges.empty() ? first_fixed : part_fixed;
     if (fixed + n > max_bytes) {
-      throw std::invalid_argument("coefficient_sets[" + std::to_string(i) + "]: with the case (" +
-                                  std::to_string(first_fixed) + " bytes) it does not fit in one " +
-                                  "message of at most " + std::to_string(max_bytes) + " bytes");
+      throw InputError("coefficient_sets[" + std::to_string(i) + "]",
+                       "with the case (" + std::to_string(first_fixed) +
+                           " bytes) it does not fit in one message of at most " +
+                           std::to_string(max_bytes) + " bytes");
     }
     if (used + n > max_bytes) {
       ranges.emplace_back(begin, i);
@@ -70,9 +78,9 @@ std::vector<std::variant<proto::SubmitRequest, proto::SubmitPart>> split_submiss
   }
   ranges.emplace_back(begin, request.coefficient_sets.size());
   if (ranges.size() > static_cast<std::size_t>(proto::kMaxSubmitParts)) {
-    throw std::invalid_argument("coefficient_sets: the submission needs " +
-                                std::to_string(ranges.size()) + " messages, at most " +
-                                std::to_string(proto::kMaxSubmitParts) + " allowed");
+    throw InputError("coefficient_sets", "the submission needs " + std::to_string(ranges.size()) +
+                                             " messages, at most " +
+                                             std::to_string(proto::kMaxSubmitParts) + " allowed");
   }
   std::vector<std::variant<proto::SubmitRequest, proto::SubmitPart>> messages;
   proto::SubmitRequest first = request;

@@ -15,9 +15,10 @@ namespace tcopt::coordinator {
 /// The messages that carry `request`: the request itself when it encodes within `max_bytes`
 /// (or is a sweep, which is never split), otherwise a first SubmitRequest (parts = N) and
 /// SubmitParts 1..N-1 whose `campaign` the caller fills in from the first reply. Each encodes
-/// within `max_bytes`. Precondition: `request` has an idempotency key. Throws
-/// std::invalid_argument when one set (with the case) cannot fit, or more than
-/// proto::kMaxSubmitParts messages would be needed.
+/// within `max_bytes`. Precondition: `request` has an idempotency key. Throws an InputError
+/// naming coefficient_sets when one set (with the case) cannot fit, when more than
+/// proto::kMaxSubmitParts messages would be needed, or for more than
+/// proto::kMaxJobsPerCampaign sets.
 std::vector<std::variant<proto::SubmitRequest, proto::SubmitPart>> split_submission(
     const proto::SubmitRequest& request, std::size_t max_bytes = proto::kMaxMessageBytes);
 

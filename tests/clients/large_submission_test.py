@@ -88,7 +88,7 @@ def main():
              "--store", os.path.join(work, "store"), "--log-level", "warn"],
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         procs.append(subprocess.Popen(
-            [tcopt, "worker", "--connect", f"ipc://{work}/w.sock", "--threads", "2",
+            [tcopt, "worker", "--connect", f"ipc://{work}/w.sock", "--threads", "8",
              "--log-level", "warn"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         with Client(api, timeout_s=60) as c:
             def workers():

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "client/submission_parts.h"
+#include "common/util/input_error.h"
 #include "proto/codec.h"
 #include "tests/service/service_fixture.h"
 
@@ -110,7 +111,11 @@ TEST(LargeSubmission, SplitKeepsEverySetInOrderUnderTheLimit) {
   r.coefficient_sets.resize(3);
   r.bounds.resize(3);
   EXPECT_EQ(coordinator::split_submission(r).size(), 1u);
-  EXPECT_THROW(coordinator::split_submission(r, case_bytes), std::invalid_argument);
+  EXPECT_THROW(coordinator::split_submission(r, case_bytes), InputError);
+  // More sets than a campaign takes: refused before anything is sent.
+  r.coefficient_sets.assign(proto::kMaxJobsPerCampaign + 1, {0.1, 0.2, 0.3, 0.4});
+  r.bounds.clear();
+  EXPECT_THROW(coordinator::split_submission(r), InputError);
 }
 
 // 100,000 zero-cost sets (8.3 MB of JSON) through `submit`, a coordinator and a worker: one
@@ -118,7 +123,7 @@ TEST(LargeSubmission, SplitKeepsEverySetInOrderUnderTheLimit) {
 TEST(LargeSubmission, HundredThousandSetsAreOneCampaign) {
   ServiceUnderTest service("large_submission_100k");
   service.start_coordinator({"--log-level", "warn"});
-  service.start_worker({"--threads", "2", "--log-level", "warn"});
+  service.start_worker({"--threads", "8", "--log-level", "warn"});
   ASSERT_TRUE(service.wait_for_workers(1, 30.0));
   auto client = service.client(60.0);
   proto::SubmitRequest request;
@@ -218,7 +223,7 @@ TEST(LargeSubmission, PartsAreIdempotentAndACampaignWaitsForItsLastPart) {
 TEST(LargeSubmission, SubmitAndSweepCommandsTakeThirtyThousandSets) {
   ServiceUnderTest service("large_submission_commands");
   service.start_coordinator({"--log-level", "warn"});
-  service.start_worker({"--threads", "2", "--log-level", "warn"});
+  service.start_worker({"--threads", "8", "--log-level", "warn"});
   ASSERT_TRUE(service.wait_for_workers(1, 30.0));
   const auto sets = distinct_sets(30000, 0.75);
   const auto sets_file = service.dir() / "sets.json";

@@ -22,6 +22,7 @@ from .hosted import ENDED_STATES, read_outputs, require_self_contained
 PROTOCOL_VERSION = 1
 MAX_MESSAGE_BYTES = 1 << 20  # proto::kMaxMessageBytes
 MAX_SUBMIT_PARTS = 1000      # proto::kMaxSubmitParts
+MAX_SETS = 100000            # proto::kMaxJobsPerCampaign
 _HEADROOM_BYTES = 256        # the part's numbers and a few separators beyond what is measured
 
 
@@ -37,6 +38,9 @@ def split_submission(message, max_bytes=MAX_MESSAGE_BYTES):
     if "coefficient_sets" not in message or len(_encode(message)) <= max_bytes:
         return [message]
     sets = message["coefficient_sets"]
+    if len(sets) > MAX_SETS:  # before a first part makes a campaign that cannot complete
+        raise ValueError(f"coefficient_sets: {len(sets)} sets, at most {MAX_SETS} allowed in "
+                         "one campaign")
     bounds = message.get("bounds")
     first = {k: v for k, v in message.items() if k not in ("coefficient_sets", "bounds")}
     part = {"type": "submit_part", "idempotency_key": message["idempotency_key"]}
