@@ -118,7 +118,7 @@ TEST(CampaignStoreSchema, VersionThatIsNotANumberIsRefused) {
     exec_sql(dir, "UPDATE meta SET value = '" + bad + "' WHERE key = 'schema_version'");
     EXPECT_EQ(open_error(dir), "campaign store " + path + " has schema version '" + bad +
                                    "', which is not a version (this tcopt supports schema "
-                                   "version 2)");
+                                   "version 3)");
   }
 }
 

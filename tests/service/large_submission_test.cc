@@ -89,9 +89,13 @@ TEST(LargeSubmission, SplitKeepsEverySetInOrderUnderTheLimit) {
             static_cast<std::int64_t>(parts.size()));
   std::vector<std::optional<proto::Bound>> bounds;
   for (std::size_t k = 0; k < parts.size(); ++k) {
-    const std::string text = std::visit([](const auto& m) { return proto::encode(m); }, parts[k]);
+    auto message = parts[k];
+    // As sent: a later part names the campaign the first reply gave (at most 2^53).
+    if (auto* p = std::get_if<proto::SubmitPart>(&message)) p->campaign = std::int64_t{1} << 53;
+    const std::string text = std::visit([](const auto& m) { return proto::encode(m); }, message);
     EXPECT_LE(text.size(), limit) << "part " << k;
     EXPECT_NO_THROW(proto::decode(text)) << "part " << k;
+    if (k + 1 < parts.size()) EXPECT_GT(text.size(), limit - 600) << "part " << k << " not full";
     if (k == 0) {
       const auto& first = std::get<proto::SubmitRequest>(parts[k]);
       bounds.insert(bounds.end(), first.bounds.begin(), first.bounds.end());
@@ -102,7 +106,9 @@ TEST(LargeSubmission, SplitKeepsEverySetInOrderUnderTheLimit) {
     EXPECT_EQ(p.idempotency_key, "s-split");
     EXPECT_EQ(p.priority, 5);
     // Parts after the first carry no case: they hold more sets.
-    EXPECT_LT(text.size(), limit - case_bytes + 400) << "part " << k;
+    EXPECT_GT(p.coefficient_sets.size(),
+              std::get<proto::SubmitRequest>(parts[0]).coefficient_sets.size())
+        << "part " << k;
     bounds.insert(bounds.end(), p.bounds.begin(), p.bounds.end());
   }
   EXPECT_EQ(sets_of(parts), r.coefficient_sets);
@@ -118,7 +124,7 @@ TEST(LargeSubmission, SplitKeepsEverySetInOrderUnderTheLimit) {
   EXPECT_THROW(coordinator::split_submission(r), InputError);
 }
 
-// 100,000 zero-cost sets (8.3 MB of JSON) through `submit`, a coordinator and a worker: one
+// 100,000 zero-cost sets (7.8 MB of JSON) through `submit`, a coordinator and a worker: one
 // campaign of 100,000 jobs, each result once and for its own set.
 TEST(LargeSubmission, HundredThousandSetsAreOneCampaign) {
   ServiceUnderTest service("large_submission_100k");
@@ -129,7 +135,7 @@ TEST(LargeSubmission, HundredThousandSetsAreOneCampaign) {
   proto::SubmitRequest request;
   request.case_content = free_case();
   request.coefficient_sets = distinct_sets(static_cast<int>(proto::kMaxJobsPerCampaign));
-  ASSERT_GT(proto::encode(request).size(), 8 * proto::kMaxMessageBytes);
+  ASSERT_GT(proto::encode(request).size(), 7 * proto::kMaxMessageBytes);
   const auto start = std::chrono::steady_clock::now();
   const auto submitted = client->submit(request);
   const auto in = std::chrono::steady_clock::now();
@@ -140,7 +146,7 @@ TEST(LargeSubmission, HundredThousandSetsAreOneCampaign) {
   const auto status = client->status(submitted.campaign);
   EXPECT_EQ(status.total, 100000);
   EXPECT_EQ(status.done, 100000);
-  EXPECT_GT(status.parts, 8);
+  EXPECT_GE(status.parts, 8);
   EXPECT_EQ(status.parts_received, status.parts);
   std::printf("100000 sets in %lld parts: submitted in %.2f s, all results in %.2f s\n",
               static_cast<long long>(status.parts),

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "common/util/child_process.h"
+#include "proto/case_hash.h"
 #include "proto/codec.h"
 #include "proto/protocol.h"
 #include "tests/service/service_fixture.h"
@@ -64,9 +65,9 @@ TEST(UntestedPaths, JobForACaseTheWorkerDoesNotKnowIsAnsweredInvalid) {
   zmq::context_t context;
   zmq::socket_t router(context, zmq::socket_type::router);
   router.bind(endpoint);
-  ChildProcess worker({TCOPT_BINARY, "worker", "--connect", endpoint, "--heartbeat-s", "0.1",
-                       "--liveness", "20"},
-                      (dir / "worker.log").string());
+  ChildProcess worker(
+      {TCOPT_BINARY, "worker", "--connect", endpoint, "--heartbeat-s", "0.1", "--liveness", "20"},
+      (dir / "worker.log").string());
   std::string routing;
   for (int i = 0; i < 200 && routing.empty(); ++i) {
     auto m = next_message(router, 1.0);
@@ -85,13 +86,14 @@ TEST(UntestedPaths, JobForACaseTheWorkerDoesNotKnowIsAnsweredInvalid) {
   EXPECT_EQ(refused->outcome.status, sim::RunStatus::kInvalidInput);
   EXPECT_EQ(refused->outcome.message, "case " + unknown + " was never sent to this worker");
   EXPECT_TRUE(refused->outcome.qf.empty());
-  // Still serving: a job with its case is evaluated (the quadratic: 1 + 4).
-  send_job(router, routing, proto::Job{"j-known", proto::case_hash(c), c, {1.0, 2.0}, token_b});
+  // Still serving: a job with its case is evaluated (the quadratic: the sum of the squares).
+  const auto a = test_support::paper_coefficients();
+  send_job(router, routing, proto::Job{"j-known", proto::case_hash(c), c, a, token_b});
   const auto done = next_result(router, 20.0);
   ASSERT_TRUE(done.has_value()) << test_support::read_text(dir / "worker.log");
   EXPECT_EQ(done->job_id, "j-known");
-  EXPECT_EQ(done->outcome.status, sim::RunStatus::kOk);
-  EXPECT_EQ(done->outcome.qf.at("QF7"), 5.0);
+  ASSERT_EQ(done->outcome.status, sim::RunStatus::kOk) << done->outcome.message;
+  EXPECT_EQ(done->outcome.qf.at("QF7"), a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
   EXPECT_TRUE(worker.running());
 }
 
@@ -108,9 +110,9 @@ TEST(UntestedPaths, ClientCommandsWithoutACoordinatorFailNamingTheEndpoint) {
         "status 0" + to, "results 1" + to}) {
     const auto run = run_tcopt(command);
     EXPECT_EQ(run.exit_code, 1) << command << ": " << run.output;
-    EXPECT_NE(run.output.find("tcopt: error: no reply from the coordinator at " + endpoint +
-                              " within 1"),
-              std::string::npos)
+    EXPECT_NE(
+        run.output.find("tcopt: error: no reply from the coordinator at " + endpoint + " within 1"),
+        std::string::npos)
         << command << ": " << run.output;
   }
 }
